@@ -1,0 +1,65 @@
+# cavplatoon: a C controller for connected automated vehicles, coupled to SUMO.
+#
+# Targets: cp_core (pure C11 models, no SUMO), sv_shim (the C++17 bridge over libsumo or
+# libtraci, the only code that includes SUMO), cp_sim (the step loop) and the cavplatoon CLI.
+cmake_minimum_required(VERSION 3.18)
+project(cavplatoon VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(CP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CP_WERROR "Treat warnings as errors" ON)
+
+add_compile_options(-Wall -Wextra -Wshadow -Wno-unused-parameter)
+if(CP_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(CP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(SUMO REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
+
+# Pure C models: every src/*.c except the files that use the shim or hold main().
+file(GLOB CP_CORE_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
+list(FILTER CP_CORE_SRC EXCLUDE REGEX "/(main|sim|sim_[a-z_]+|cli_[a-z_]+)\\.c$")
+add_library(cp_core STATIC ${CP_CORE_SRC})
+target_include_directories(cp_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(cp_core PUBLIC PkgConfig::INIH PkgConfig::JANSSON m)
+target_compile_definitions(cp_core PUBLIC _POSIX_C_SOURCE=200809L)
+
+# The shim, built once against libsumo (in-process) and once against libtraci (socket,
+# drives a running sumo-gui). src/ does not change between the two.
+foreach(flavour sumo traci)
+  add_library(sv_shim_${flavour} STATIC ${CMAKE_SOURCE_DIR}/shim/sumo_shim.cpp)
+  target_include_directories(sv_shim_${flavour} PUBLIC ${CMAKE_SOURCE_DIR}/shim
+                                                        ${CMAKE_SOURCE_DIR}/src)
+  target_link_libraries(sv_shim_${flavour} PUBLIC SUMO::lib${flavour}cpp)
+endforeach()
+target_compile_definitions(sv_shim_traci PRIVATE SV_USE_LIBTRACI=1)
+
+file(GLOB CP_SIM_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/sim.c
+     ${CMAKE_SOURCE_DIR}/src/sim_*.c ${CMAKE_SOURCE_DIR}/src/cli_*.c
+     ${CMAKE_SOURCE_DIR}/src/main.c)
+add_executable(cavplatoon ${CP_SIM_SRC})
+target_link_libraries(cavplatoon PRIVATE cp_core sv_shim_sumo)
+set_target_properties(cavplatoon PROPERTIES LINKER_LANGUAGE CXX)
+add_executable(cavplatoon-traci ${CP_SIM_SRC})
+target_link_libraries(cavplatoon-traci PRIVATE cp_core sv_shim_traci)
+set_target_properties(cavplatoon-traci PROPERTIES LINKER_LANGUAGE CXX)
+
+enable_testing()
+add_subdirectory(tests)

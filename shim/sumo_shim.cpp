@@ -1,0 +1,360 @@
+/*
+** sumo_shim.cpp: the one translation unit that includes SUMO (see sumo_shim.h).
+**
+** Built twice: against libsumo (in-process) and, with SV_USE_LIBTRACI, against libtraci
+** (TraCI over a socket to a sumo or sumo-gui it starts). Both have the same API, so only the
+** namespace differs. Every extern "C" body runs inside sv_guard(), which turns exceptions
+** into status codes.
+*/
+#include "sumo_shim.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <new>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#ifdef SV_USE_LIBTRACI
+#include <libsumo/libtraci.h>
+namespace lib = libtraci;
+#else
+#include <libsumo/libsumo.h>
+namespace lib = libsumo;
+#endif
+
+namespace {
+
+/* Per-vehicle facts that do not change while it drives: read once. */
+struct static_info {
+    std::string type;
+    double length_m;
+    double min_gap_m;
+};
+
+} // namespace
+
+struct sv_sim {
+    int dead;
+    char msg[512];
+    std::unordered_map<std::string, static_info> info;
+};
+
+static bool g_open = false; /* libsumo is one instance per process */
+
+static void sv_msg(sv_sim *s, const char *text) {
+    std::snprintf(s->msg, sizeof s->msg, "%s", text);
+}
+
+template <class F> static int sv_guard(sv_sim *s, F &&body) noexcept {
+    if (s == nullptr) {
+        return CP_EINVAL;
+    }
+    if (s->dead) {
+        return CP_ESUMO_FATAL;
+    }
+    try {
+        return body();
+    } catch (const libsumo::TraCIException &e) {
+        sv_msg(s, e.what());
+        return CP_ESUMO;
+    } catch (const libsumo::FatalTraCIError &e) {
+        sv_msg(s, e.what());
+        s->dead = 1;
+        return CP_ESUMO_FATAL;
+    } catch (const std::bad_alloc &) {
+        sv_msg(s, "out of memory");
+        return CP_ENOMEM;
+    } catch (const std::exception &e) {
+        /* libsumo reports a broken simulation (ProcessError) as a plain exception */
+        sv_msg(s, e.what());
+        s->dead = 1;
+        return CP_ESUMO_FATAL;
+    } catch (...) {
+        sv_msg(s, "unknown exception from SUMO");
+        s->dead = 1;
+        return CP_ESUMO_FATAL;
+    }
+}
+
+static int copy_id(char *dst, const std::string &src) {
+    if (src.size() >= SV_ID_MAX) {
+        return CP_ERANGE;
+    }
+    std::memcpy(dst, src.c_str(), src.size() + 1);
+    return CP_OK;
+}
+
+static int copy_ids(const std::vector<std::string> &v, char (*ids)[SV_ID_MAX], size_t cap,
+                    size_t *n) {
+    *n = v.size();
+    for (size_t i = 0; i < v.size() && i < cap; i++) {
+        if (copy_id(ids[i], v[i]) != CP_OK) {
+            return CP_ERANGE;
+        }
+    }
+    return v.size() > cap ? CP_ERANGE : CP_OK;
+}
+
+static const static_info &info_of(sv_sim *s, const std::string &id) {
+    auto it = s->info.find(id);
+    if (it != s->info.end()) {
+        return it->second;
+    }
+    static_info si;
+    si.type = lib::Vehicle::getTypeID(id);
+    si.length_m = lib::Vehicle::getLength(id);
+    si.min_gap_m = lib::Vehicle::getMinGap(id);
+    return s->info.emplace(id, si).first->second;
+}
+
+extern "C" {
+
+int sv_open(sv_sim **out, int argc, const char *const *argv, cp_diag *d) {
+    *out = nullptr;
+    if (g_open) {
+        return cp_diag_set(d, CP_ESTATE, nullptr, 0, "SUMO is already open in this process");
+    }
+    sv_sim *s = new (std::nothrow) sv_sim();
+    if (s == nullptr) {
+        return cp_diag_set(d, CP_ENOMEM, nullptr, 0, "out of memory");
+    }
+    std::vector<std::string> cmd;
+    int rc = sv_guard(s, [&] {
+        for (int i = 0; i < argc; i++) {
+            cmd.emplace_back(argv[i]);
+        }
+        lib::Simulation::start(cmd);
+        return CP_OK;
+    });
+    if (rc != CP_OK) {
+        cp_diag_set(d, rc, nullptr, 0, "SUMO did not start: %s", s->msg);
+        delete s;
+        return rc;
+    }
+    g_open = true;
+    *out = s;
+    return CP_OK;
+}
+
+void sv_close(sv_sim *s) {
+    if (s == nullptr) {
+        return;
+    }
+    try {
+        if (!s->dead) {
+            lib::Simulation::close();
+        }
+    } catch (...) {
+        /* closing a broken simulation may throw again; the handle goes anyway */
+    }
+    g_open = false;
+    delete s;
+}
+
+const char *sv_errmsg(const sv_sim *s) {
+    return s != nullptr ? s->msg : "no simulation";
+}
+
+int sv_version(sv_sim *s, char *buf, size_t cap) {
+    return sv_guard(s, [&] {
+        std::pair<int, std::string> v = lib::Simulation::getVersion();
+        std::snprintf(buf, cap, "%s", v.second.c_str());
+        return CP_OK;
+    });
+}
+
+int sv_step(sv_sim *s) {
+    return sv_guard(s, [&] {
+        lib::Simulation::step();
+        return CP_OK;
+    });
+}
+
+int sv_time(sv_sim *s, double *t_s) {
+    return sv_guard(s, [&] {
+        *t_s = lib::Simulation::getTime();
+        return CP_OK;
+    });
+}
+
+int sv_snapshot(sv_sim *s, sv_vehicle *buf, size_t cap, size_t *n, double look_ahead_m) {
+    return sv_guard(s, [&] {
+        std::vector<std::string> ids = lib::Vehicle::getIDList();
+        *n = ids.size();
+        for (size_t i = 0; i < ids.size() && i < cap; i++) {
+            const std::string &id = ids[i];
+            sv_vehicle *v = &buf[i];
+            const static_info &si = info_of(s, id);
+            if (copy_id(v->id, id) != CP_OK || copy_id(v->type, si.type) != CP_OK) {
+                sv_msg(s, "vehicle or type id longer than SV_ID_MAX");
+                return CP_ERANGE;
+            }
+            std::string lane = lib::Vehicle::getLaneID(id);
+            if (copy_id(v->lane, lane) != CP_OK) {
+                sv_msg(s, "lane id longer than SV_ID_MAX");
+                return CP_ERANGE;
+            }
+            v->lane_index = lib::Vehicle::getLaneIndex(id);
+            v->lane_pos_m = lib::Vehicle::getLanePosition(id);
+            libsumo::TraCIPosition p = lib::Vehicle::getPosition(id);
+            v->x_m = p.x;
+            v->y_m = p.y;
+            v->v_mps = lib::Vehicle::getSpeed(id);
+            v->a_mps2 = lib::Vehicle::getAcceleration(id);
+            v->length_m = si.length_m;
+            std::pair<std::string, double> ld = lib::Vehicle::getLeader(id, look_ahead_m);
+            /* getLeader reports the gap minus the ego's minGap, and may return a leader
+            ** beyond the requested distance: both are fixed here. */
+            double gap = ld.second + si.min_gap_m;
+            if (ld.first.empty() || gap > look_ahead_m) {
+                v->has_leader = 0;
+                v->leader[0] = '\0';
+                v->gap_m = INFINITY;
+            } else {
+                v->has_leader = 1;
+                copy_id(v->leader, ld.first);
+                v->gap_m = gap;
+            }
+        }
+        return ids.size() > cap ? CP_ERANGE : CP_OK;
+    });
+}
+
+int sv_departed(sv_sim *s, char (*ids)[SV_ID_MAX], size_t cap, size_t *n) {
+    return sv_guard(s, [&] { return copy_ids(lib::Simulation::getDepartedIDList(), ids, cap, n); });
+}
+
+int sv_arrived(sv_sim *s, char (*ids)[SV_ID_MAX], size_t cap, size_t *n) {
+    return sv_guard(s, [&] {
+        std::vector<std::string> v = lib::Simulation::getArrivedIDList();
+        for (const std::string &id : v) {
+            s->info.erase(id);
+        }
+        return copy_ids(v, ids, cap, n);
+    });
+}
+
+int sv_pending(sv_sim *s, char (*ids)[SV_ID_MAX], size_t cap, size_t *n) {
+    return sv_guard(s, [&] { return copy_ids(lib::Simulation::getPendingVehicles(), ids, cap, n); });
+}
+
+int sv_collisions(sv_sim *s, sv_collision *buf, size_t cap, size_t *n) {
+    return sv_guard(s, [&] {
+        std::vector<libsumo::TraCICollision> cs = lib::Simulation::getCollisions();
+        *n = cs.size();
+        for (size_t i = 0; i < cs.size() && i < cap; i++) {
+            copy_id(buf[i].collider, cs[i].collider);
+            copy_id(buf[i].victim, cs[i].victim);
+            copy_id(buf[i].lane, cs[i].lane);
+            buf[i].pos_m = cs[i].pos;
+            buf[i].collider_v_mps = cs[i].colliderSpeed;
+            buf[i].victim_v_mps = cs[i].victimSpeed;
+        }
+        return cs.size() > cap ? CP_ERANGE : CP_OK;
+    });
+}
+
+int sv_add_vehicle(sv_sim *s, const sv_vehicle_spec *v) {
+    return sv_guard(s, [&] {
+        char lane[16], pos[32], speed[32];
+        std::snprintf(lane, sizeof lane, "%d", v->lane_index);
+        std::snprintf(pos, sizeof pos, "%.17g", v->pos_m);
+        std::snprintf(speed, sizeof speed, "%.17g", v->v_mps);
+        lib::Vehicle::add(v->id, v->route, v->type, "now", lane, pos, speed);
+        return CP_OK;
+    });
+}
+
+int sv_take_control(sv_sim *s, const char *id) {
+    return sv_guard(s, [&] {
+        lib::Vehicle::setSpeedMode(id, 0);
+        lib::Vehicle::setLaneChangeMode(id, 512);
+        return CP_OK;
+    });
+}
+
+int sv_freeze_lanes(sv_sim *s, const char *id) {
+    return sv_guard(s, [&] {
+        lib::Vehicle::setLaneChangeMode(id, 0);
+        return CP_OK;
+    });
+}
+
+int sv_set_speed(sv_sim *s, const char *id, double v_mps) {
+    return sv_guard(s, [&] {
+        lib::Vehicle::setSpeed(id, v_mps);
+        return CP_OK;
+    });
+}
+
+int sv_change_lane(sv_sim *s, const char *id, int lane_index, double duration_s) {
+    return sv_guard(s, [&] {
+        lib::Vehicle::changeLane(id, lane_index, duration_s);
+        return CP_OK;
+    });
+}
+
+int sv_set_tau(sv_sim *s, const char *id, double tau_s) {
+    return sv_guard(s, [&] {
+        lib::Vehicle::setTau(id, tau_s);
+        return CP_OK;
+    });
+}
+
+int sv_set_type(sv_sim *s, const char *id, const char *type) {
+    return sv_guard(s, [&] {
+        lib::Vehicle::setType(id, type);
+        s->info.erase(id);
+        return CP_OK;
+    });
+}
+
+int sv_set_param(sv_sim *s, const char *id, const char *key, const char *value) {
+    return sv_guard(s, [&] {
+        lib::Vehicle::setParameter(id, key, value);
+        return CP_OK;
+    });
+}
+
+int sv_set_color(sv_sim *s, const char *id, int r, int g, int b, int a) {
+    return sv_guard(s, [&] {
+        lib::Vehicle::setColor(id, libsumo::TraCIColor(r, g, b, a));
+        return CP_OK;
+    });
+}
+
+int sv_type_value(sv_sim *s, const char *type, const char *attr, char *buf, size_t cap) {
+    return sv_guard(s, [&] {
+        std::string a(attr);
+        double x = NAN;
+        if (a == "tau") {
+            x = lib::VehicleType::getTau(type);
+        } else if (a == "accel") {
+            x = lib::VehicleType::getAccel(type);
+        } else if (a == "decel") {
+            x = lib::VehicleType::getDecel(type);
+        } else if (a == "emergencyDecel") {
+            x = lib::VehicleType::getEmergencyDecel(type);
+        } else if (a == "minGap") {
+            x = lib::VehicleType::getMinGap(type);
+        } else if (a == "length") {
+            x = lib::VehicleType::getLength(type);
+        } else if (a == "maxSpeed") {
+            x = lib::VehicleType::getMaxSpeed(type);
+        } else if (a == "speedFactor") {
+            x = lib::VehicleType::getSpeedFactor(type);
+        } else if (a == "speedDeviation") {
+            x = lib::VehicleType::getSpeedDeviation(type);
+        } else {
+            std::string v = lib::VehicleType::getParameter(type, a);
+            std::snprintf(buf, cap, "%s", v.c_str());
+            return CP_OK;
+        }
+        std::snprintf(buf, cap, "%.17g", x);
+        return CP_OK;
+    });
+}
+
+} // extern "C"

@@ -1,0 +1,140 @@
+/*
+** sumo_shim.h: the C interface to SUMO, the only boundary between cavplatoon and libsumo
+** (or libtraci, its socket twin with the same API; which one is chosen when linking).
+**
+** Compiles as C11 and as C++. Everything that crosses is a scalar, a NUL-terminated string
+** borrowed for the call, a caller-owned buffer or a plain struct declared here. Every call
+** returns a cp_status; libsumo exceptions become CP_ESUMO (the handle stays usable) or
+** CP_ESUMO_FATAL (the handle is dead: every later call returns CP_ESUMO_FATAL), with the
+** message in sv_errmsg(). libsumo is one global instance per process, so a second open
+** while one is live returns CP_ESTATE.
+**
+** Conventions fixed here and nowhere else:
+** - gap_m is bumper to bumper: from the ego's front bumper to the leader's rear bumper
+**   (getLeader's distance plus the ego's minGap). No leader: has_leader = 0, gap_m = INFINITY.
+** - lane_pos_m and x_m, y_m are the front bumper (SUMO's reference point).
+** - a vehicle under external control has speed mode 0 (sv_take_control): SUMO applies the
+**   commanded speed exactly and no longer prevents collisions; lane-change mode 512, so that
+**   only our requests change its lane, into a safe gap.
+*/
+#ifndef SUMO_SHIM_H
+#define SUMO_SHIM_H
+
+#include <stddef.h>
+
+#include "cp_err.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define SV_ID_MAX 64
+
+typedef struct sv_sim sv_sim;
+
+/* One vehicle at the current time step. */
+typedef struct sv_vehicle {
+    char id[SV_ID_MAX];
+    char type[SV_ID_MAX];
+    char lane[SV_ID_MAX];   /* lane id, "" while not on a lane */
+    int lane_index;         /* 0 = rightmost */
+    double lane_pos_m;      /* front bumper along the lane [m] */
+    double x_m, y_m;        /* front bumper, network coordinates [m] */
+    double v_mps;           /* speed [m/s] */
+    double a_mps2;          /* acceleration over the last step [m/s^2] */
+    double length_m;        /* vehicle length [m] */
+    int has_leader;         /* 1 when a leader was found within the look-ahead */
+    char leader[SV_ID_MAX]; /* leader id, "" when none */
+    double gap_m;           /* bumper-to-bumper gap to the leader [m], INFINITY when none */
+} sv_vehicle;
+
+typedef struct sv_collision {
+    char collider[SV_ID_MAX];
+    char victim[SV_ID_MAX];
+    char lane[SV_ID_MAX];
+    double pos_m;
+    double collider_v_mps;
+    double victim_v_mps;
+} sv_collision;
+
+/* Vehicle to insert. */
+typedef struct sv_vehicle_spec {
+    const char *id;
+    const char *route;
+    const char *type;
+    int lane_index;
+    double pos_m;   /* front bumper along the first lane [m] */
+    double v_mps;   /* departure speed [m/s] */
+} sv_vehicle_spec;
+
+/* Starts SUMO with argv (argv[0] is the binary: "sumo" or "sumo-gui"; libsumo ignores it,
+** libtraci starts it). On failure *out is NULL and d holds SUMO's message. */
+int sv_open(sv_sim **out, int argc, const char *const *argv, cp_diag *d);
+
+/* Closes SUMO (flushing its outputs) and frees the handle. Accepts NULL. */
+void sv_close(sv_sim *s);
+
+/* The last error message of s ("" when none). */
+const char *sv_errmsg(const sv_sim *s);
+
+/* SUMO's version string, e.g. "SUMO 1.15.0". */
+int sv_version(sv_sim *s, char *buf, size_t cap);
+
+/* Advances one step. */
+int sv_step(sv_sim *s);
+
+/* Simulation time [s]. */
+int sv_time(sv_sim *s, double *t_s);
+
+/* Fills buf with up to cap vehicles in the network; *n is how many there are (when *n > cap
+** the call returns CP_ERANGE and the first cap are filled). look_ahead_m bounds the leader
+** search. */
+int sv_snapshot(sv_sim *s, sv_vehicle *buf, size_t cap, size_t *n, double look_ahead_m);
+
+/* Ids that departed (entered the network) or arrived (left it) in the last step, into a
+** caller array of cap ids; *n as in sv_snapshot. */
+int sv_departed(sv_sim *s, char (*ids)[SV_ID_MAX], size_t cap, size_t *n);
+int sv_arrived(sv_sim *s, char (*ids)[SV_ID_MAX], size_t cap, size_t *n);
+
+/* Ids that SUMO still holds back (insertion refused so far); *n as in sv_snapshot. */
+int sv_pending(sv_sim *s, char (*ids)[SV_ID_MAX], size_t cap, size_t *n);
+
+/* Collisions SUMO detected in the last step; *n as in sv_snapshot. */
+int sv_collisions(sv_sim *s, sv_collision *buf, size_t cap, size_t *n);
+
+/* Inserts a vehicle at an exact lane, position and speed (departs at the next step). */
+int sv_add_vehicle(sv_sim *s, const sv_vehicle_spec *spec);
+
+/* Puts a vehicle under external control: speed mode 0, lane-change mode 512. */
+int sv_take_control(sv_sim *s, const char *id);
+
+/* Forbids a human-driven vehicle every lane change of its own (lane-change mode 0). */
+int sv_freeze_lanes(sv_sim *s, const char *id);
+
+/* Commands the speed to reach by the end of the next step [m/s]. */
+int sv_set_speed(sv_sim *s, const char *id, double v_mps);
+
+/* Requests a change to lane_index, held for duration_s. */
+int sv_change_lane(sv_sim *s, const char *id, int lane_index, double duration_s);
+
+/* Sets the desired time headway (SUMO's tau) of one vehicle [s]. */
+int sv_set_tau(sv_sim *s, const char *id, double tau_s);
+
+/* Switches a vehicle to another vehicle type. */
+int sv_set_type(sv_sim *s, const char *id, const char *type);
+
+/* Sets a generic vehicle parameter (shown in FCD with --fcd-output.params). */
+int sv_set_param(sv_sim *s, const char *id, const char *key, const char *value);
+
+/* Sets a vehicle's colour, 0-255 per channel. */
+int sv_set_color(sv_sim *s, const char *id, int r, int g, int b, int a);
+
+/* Reads a vehicle-type attribute SUMO really uses, by libsumo getter name: "tau", "accel",
+** "decel", "minGap", "length", "maxSpeed", "speedFactor", or a car-following parameter
+** through VehicleType::getParameter ("carFollowModel.<attr>"). For checking vType files. */
+int sv_type_value(sv_sim *s, const char *type, const char *attr, char *buf, size_t cap);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

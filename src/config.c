@@ -1,0 +1,460 @@
+/*
+** config.c: the schema of every configuration key, and its INI reader and writer.
+**
+** Parsing is libinih's (Debian libinih-dev); this file only maps (section, key, value) onto
+** the schema. ini_parse() reports the line of the first failing handler call, which is how
+** an error gets its line number.
+*/
+#define _XOPEN_SOURCE 700
+#include "config.h"
+
+#include <errno.h>
+#include <ini.h>
+#include <limits.h>
+#include <math.h>
+#include <stddef.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+const char *const cp_functionality_names[] = {"AV", "CAV", "CAVu", "CAVu-LC", NULL};
+
+typedef enum key_kind { K_DOUBLE, K_INT, K_U64, K_BOOL, K_ENUM, K_STRING, K_PATH } key_kind;
+
+/* Range flags: open ends exclude the bound. */
+#define LO_OPEN 1
+#define HI_OPEN 2
+
+typedef struct key_def {
+    const char *section;
+    const char *name;
+    key_kind kind;
+    size_t offset;
+    double def;               /* numeric default (K_DOUBLE, K_INT, K_U64, K_BOOL, K_ENUM) */
+    double lo, hi;            /* numeric range */
+    int open;                 /* LO_OPEN | HI_OPEN */
+    const char *def_str;      /* K_STRING, K_PATH default (relative to the project root) */
+    const char *const *names; /* K_ENUM choices */
+    const char *doc;          /* unit and meaning, written into the resolved config */
+} key_def;
+
+#define OFF(field) offsetof(cp_config, field)
+#define DBL(sec, key, field, def, lo, hi, open, doc) \
+    {sec, key, K_DOUBLE, OFF(field), def, lo, hi, open, NULL, NULL, doc}
+#define INT(sec, key, field, def, lo, hi, doc) \
+    {sec, key, K_INT, OFF(field), def, lo, hi, 0, NULL, NULL, doc}
+
+static const key_def schema[] = {
+    DBL("run", "duration_s", run.duration_s, 1200, 0, 1e6, LO_OPEN,
+        "simulated time [s] (0, 1e6]"),
+    DBL("run", "step_s", run.step_s, 0.1, 0.001, 1, 0, "tick [s] [0.001, 1]"),
+    {"run", "fcd", K_BOOL, OFF(run.fcd), 1, 0, 1, 0, NULL, NULL, "write fcd.xml [bool]"},
+
+    {"scenario", "sumo_cfg", K_PATH, OFF(scenario.sumo_cfg), 0, 0, 0, 0,
+     "sumo_scenarios/us101/us101.sumocfg", NULL, "SUMO configuration: net and types [path]"},
+    {"scenario", "route", K_STRING, OFF(scenario.route), 0, 0, 0, 0, "corridor", NULL,
+     "route id every vehicle drives [-]"},
+    INT("scenario", "lanes", scenario.lanes, 5, 1, 16, "lanes used, 0 = rightmost [-] [1, 16]"),
+    {"scenario", "leader_profile_dir", K_PATH, OFF(scenario.leader_profile_dir), 0, 0, 0, 0,
+     "sumo_scenarios/us101/profiles/synthetic", NULL,
+     "folder of lane<i>.csv speed profiles (t_s,v_mps) of the lane leaders [path]"},
+    DBL("scenario", "start_pos_m", scenario.start_pos_m, 20, 0, 1e6, 0,
+        "lane position of the rearmost vehicle at t = 0 [m] [0, 1e6]"),
+
+    INT("traffic", "vehicles", traffic.vehicles, 100, 0, 100000,
+        "vehicles behind the lane leaders [-] [0, 100000]"),
+    DBL("traffic", "cav_share", traffic.cav_share, 0.1, 0, 1, 0,
+        "share of automated vehicles of [cav] functionality [-] [0, 1]"),
+    DBL("traffic", "chv_share", traffic.chv_share, 0.1, 0, 1, 0,
+        "share of connected human-driven vehicles [-] [0, 1]"),
+    {"traffic", "seed", K_U64, OFF(traffic.seed), 1, 0, 0, 0, NULL, NULL,
+     "run seed: composition, noise streams, SUMO --seed [-] [0, 2^64)"},
+
+    {"cav", "functionality", K_ENUM, OFF(cav.functionality), CP_FUNC_AV, 0, 0, 0, NULL,
+     cp_functionality_names, "AV | CAV | CAVu | CAVu-LC (spec 4)"},
+
+    DBL("acc", "kp_per_s2", acc.kp_per_s2, 0.3, 0, 5, LO_OPEN, "k_p [1/s^2] (0, 5]"),
+    DBL("acc", "kd_per_s", acc.kd_per_s, 0.7, 0, 5, 0, "k_d [1/s] [0, 5]"),
+    DBL("acc", "th_s", acc.th_s, 1.2, 0, 5, LO_OPEN, "time headway T_h [s] (0, 5]"),
+    DBL("acc", "r_m", acc.r_m, 2, 0, 20, 0, "standstill gap r [m] [0, 20]"),
+    DBL("acc", "v_set_mps", acc.v_set_mps, 25, 0, 70, LO_OPEN, "cruise speed [m/s] (0, 70]"),
+    DBL("acc", "kv_per_s", acc.kv_per_s, 0.4, 0, 5, LO_OPEN,
+        "cruise speed gain [1/s] (0, 5]"),
+
+    DBL("powertrain", "tau_s", powertrain.tau_s, 0.5, 0, 5, LO_OPEN,
+        "time constant tau [s] (0, 5]"),
+    DBL("powertrain", "td_s", powertrain.td_s, 0.3, 0, 3, 0,
+        "dead time t_d [s] [0, 3], a whole number of steps"),
+    DBL("powertrain", "u_min_mps2", powertrain.u_min_mps2, -8, -20, 0, HI_OPEN,
+        "command floor [m/s^2] [-20, 0)"),
+    DBL("powertrain", "u_max_mps2", powertrain.u_max_mps2, 4, 0, 10, LO_OPEN,
+        "command ceiling [m/s^2] (0, 10]"),
+
+    DBL("sensors", "radar_range_sd_m", sensors.radar_range_sd_m, 0.1, 0, 10, 0,
+        "radar range noise std [m] [0, 10]"),
+    DBL("sensors", "radar_rate_sd_mps", sensors.radar_rate_sd_mps, 0.1, 0, 10, 0,
+        "radar range-rate noise std [m/s] [0, 10]"),
+    DBL("sensors", "radar_max_range_m", sensors.radar_max_range_m, 200, 0, 1000, LO_OPEN,
+        "radar range [m] (0, 1000]"),
+
+    DBL("human", "t_min_s", human.t_min_s, 1, 0.1, 5, 0,
+        "per-driver time headway T ~ U[t_min_s, t_max_s] [s] [0.1, 5]"),
+    DBL("human", "t_max_s", human.t_max_s, 2, 0.1, 5, 0, "see t_min_s [s] [0.1, 5]"),
+};
+
+#define N_KEYS ((int)(sizeof schema / sizeof schema[0]))
+
+_Static_assert(sizeof schema / sizeof schema[0] <= sizeof(((cp_config *)0)->set_),
+               "cp_config.set_ must have a slot for every schema row");
+
+int cp_config_key_count(void) {
+    return N_KEYS;
+}
+
+const char *cp_config_key_name(int i, char *buf, size_t cap) {
+    if (i < 0 || i >= N_KEYS) {
+        return NULL;
+    }
+    snprintf(buf, cap, "%s.%s", schema[i].section, schema[i].name);
+    return buf;
+}
+
+static void *field(cp_config *c, const key_def *k) {
+    return (char *)c + k->offset;
+}
+
+/* The project root, used for the defaults of path keys: the folder above configs/ when the
+** binary runs from a build tree does not matter; defaults are relative to the working
+** directory, which the README's commands set to the project root. */
+void cp_config_defaults(cp_config *c) {
+    memset(c, 0, sizeof *c);
+    for (int i = 0; i < N_KEYS; i++) {
+        const key_def *k = &schema[i];
+        void *p = field(c, k);
+        switch (k->kind) {
+        case K_DOUBLE:
+            *(double *)p = k->def;
+            break;
+        case K_INT:
+        case K_BOOL:
+        case K_ENUM:
+            *(int *)p = (int)k->def;
+            break;
+        case K_U64:
+            *(uint64_t *)p = (uint64_t)k->def;
+            break;
+        case K_STRING:
+        case K_PATH:
+            snprintf((char *)p, CP_CFG_STR_MAX, "%s", k->def_str);
+            break;
+        }
+    }
+}
+
+static const key_def *find_key(const char *section, const char *name, int *index,
+                               int *section_known) {
+    *section_known = 0;
+    for (int i = 0; i < N_KEYS; i++) {
+        if (strcmp(schema[i].section, section) == 0) {
+            *section_known = 1;
+            if (strcmp(schema[i].name, name) == 0) {
+                *index = i;
+                return &schema[i];
+            }
+        }
+    }
+    return NULL;
+}
+
+static void range_text(const key_def *k, char *buf, size_t cap) {
+    snprintf(buf, cap, "%c%.15g, %.15g%c", (k->open & LO_OPEN) ? '(' : '[', k->lo, k->hi,
+             (k->open & HI_OPEN) ? ')' : ']');
+}
+
+static int in_range(const key_def *k, double x) {
+    if ((k->open & LO_OPEN) ? !(x > k->lo) : !(x >= k->lo)) {
+        return 0;
+    }
+    if ((k->open & HI_OPEN) ? !(x < k->hi) : !(x <= k->hi)) {
+        return 0;
+    }
+    return 1;
+}
+
+/* Joins a relative path onto the folder of `base_file` (or leaves it as it is). */
+static int resolve_path(char *out, size_t cap, const char *value, const char *base_file) {
+    if (value[0] == '/' || base_file == NULL) {
+        return snprintf(out, cap, "%s", value) < (int)cap ? 0 : -1;
+    }
+    const char *slash = strrchr(base_file, '/');
+    if (slash == NULL) {
+        return snprintf(out, cap, "%s", value) < (int)cap ? 0 : -1;
+    }
+    int n = snprintf(out, cap, "%.*s/%s", (int)(slash - base_file), base_file, value);
+    return n < (int)cap ? 0 : -1;
+}
+
+/* Sets one key from its text. `file` and `line` locate it for the error message;
+** base_file (NULL for --set) anchors relative paths. */
+static int set_value(cp_config *c, const char *section, const char *name, const char *value,
+                     const char *file, int line, const char *base_file, cp_diag *d) {
+    int index = -1, section_known = 0;
+    const key_def *k = find_key(section, name, &index, &section_known);
+    if (k == NULL) {
+        if (!section_known) {
+            return cp_diag_set(d, CP_EINVAL, file, line, "unknown section [%s]", section);
+        }
+        return cp_diag_set(d, CP_EINVAL, file, line, "unknown key '%s' in [%s]", name,
+                           section);
+    }
+    if (c->set_[index] && base_file != NULL) {
+        return cp_diag_set(d, CP_EINVAL, file, line, "%s.%s is set twice", section, name);
+    }
+    void *p = field(c, k);
+    char range[96];
+    range_text(k, range, sizeof range);
+    switch (k->kind) {
+    case K_DOUBLE: {
+        char *end = NULL;
+        errno = 0;
+        double x = strtod(value, &end);
+        if (end == value || *end != '\0' || errno == ERANGE || !isfinite(x)) {
+            return cp_diag_set(d, CP_EINVAL, file, line, "%s = '%s' is not a number", name,
+                               value);
+        }
+        if (!in_range(k, x)) {
+            return cp_diag_set(d, CP_EINVAL, file, line, "%s = %s is outside %s", name,
+                               value, range);
+        }
+        *(double *)p = x;
+        break;
+    }
+    case K_INT: {
+        char *end = NULL;
+        errno = 0;
+        long x = strtol(value, &end, 10);
+        if (end == value || *end != '\0' || errno == ERANGE) {
+            return cp_diag_set(d, CP_EINVAL, file, line, "%s = '%s' is not an integer",
+                               name, value);
+        }
+        if (!in_range(k, (double)x)) {
+            return cp_diag_set(d, CP_EINVAL, file, line, "%s = %s is outside %s", name,
+                               value, range);
+        }
+        *(int *)p = (int)x;
+        break;
+    }
+    case K_U64: {
+        char *end = NULL;
+        errno = 0;
+        if (value[0] == '-') {
+            return cp_diag_set(d, CP_EINVAL, file, line, "%s = '%s' must not be negative",
+                               name, value);
+        }
+        unsigned long long x = strtoull(value, &end, 10);
+        if (end == value || *end != '\0' || errno == ERANGE) {
+            return cp_diag_set(d, CP_EINVAL, file, line,
+                               "%s = '%s' is not an unsigned 64-bit integer", name, value);
+        }
+        *(uint64_t *)p = (uint64_t)x;
+        break;
+    }
+    case K_BOOL:
+        if (strcmp(value, "1") == 0 || strcmp(value, "true") == 0 ||
+            strcmp(value, "yes") == 0) {
+            *(int *)p = 1;
+        } else if (strcmp(value, "0") == 0 || strcmp(value, "false") == 0 ||
+                   strcmp(value, "no") == 0) {
+            *(int *)p = 0;
+        } else {
+            return cp_diag_set(d, CP_EINVAL, file, line,
+                               "%s = '%s' is not a boolean (true/false, 1/0, yes/no)", name,
+                               value);
+        }
+        break;
+    case K_ENUM: {
+        int found = -1;
+        for (int i = 0; k->names[i] != NULL; i++) {
+            if (strcmp(k->names[i], value) == 0) {
+                found = i;
+            }
+        }
+        if (found < 0) {
+            char list[256] = "";
+            for (int i = 0; k->names[i] != NULL; i++) {
+                size_t used = strlen(list);
+                snprintf(list + used, sizeof list - used, "%s%s", i ? ", " : "", k->names[i]);
+            }
+            return cp_diag_set(d, CP_EINVAL, file, line, "%s = '%s' is not one of %s", name,
+                               value, list);
+        }
+        *(int *)p = found;
+        break;
+    }
+    case K_STRING:
+        if (value[0] == '\0' || strlen(value) >= CP_CFG_STR_MAX) {
+            return cp_diag_set(d, CP_EINVAL, file, line, "%s must be 1 to %d characters",
+                               name, CP_CFG_STR_MAX - 1);
+        }
+        snprintf((char *)p, CP_CFG_STR_MAX, "%s", value);
+        break;
+    case K_PATH:
+        if (value[0] == '\0' ||
+            resolve_path((char *)p, CP_CFG_STR_MAX, value, base_file) != 0) {
+            return cp_diag_set(d, CP_EINVAL, file, line, "%s: path empty or too long", name);
+        }
+        break;
+    }
+    c->set_[index] = 1;
+    return CP_OK;
+}
+
+typedef struct load_ctx {
+    cp_config *c;
+    const char *path;
+    cp_diag *d;
+    int failed;
+    int line; /* inih counts lines for us only on failure; we keep our own */
+} load_ctx;
+
+static int on_ini_key(void *user, const char *section, const char *name,
+                       const char *value) {
+    load_ctx *x = user;
+    if (x->failed) {
+        return 0;
+    }
+    if (section[0] == '\0') {
+        cp_diag_set(x->d, CP_EINVAL, x->path, 0, "key '%s' is outside any [section]", name);
+        x->failed = 1;
+        return 0;
+    }
+    if (value == NULL) {
+        cp_diag_set(x->d, CP_EINVAL, x->path, 0, "key '%s' has no value", name);
+        x->failed = 1;
+        return 0;
+    }
+    if (set_value(x->c, section, name, value, x->path, 0, x->path, x->d) != CP_OK) {
+        x->failed = 1;
+        return 0;
+    }
+    return 1;
+}
+
+int cp_config_load(cp_config *c, const char *path, cp_diag *d) {
+    FILE *f = fopen(path, "r");
+    if (f == NULL) {
+        return cp_diag_set(d, CP_EIO, path, 0, "cannot read: %s", strerror(errno));
+    }
+    load_ctx x = {.c = c, .path = path, .d = d};
+    int rc = ini_parse_file(f, on_ini_key, &x);
+    fclose(f);
+    if (rc == 0) {
+        return CP_OK;
+    }
+    if (rc < 0) {
+        return cp_diag_set(d, CP_EIO, path, 0, "cannot read");
+    }
+    if (!x.failed) {
+        /* inih itself rejected the line (no '=' or ':', or an unclosed '['). */
+        return cp_diag_set(d, CP_EINVAL, path, rc, "not an INI line (expected key = value)");
+    }
+    d->line = rc;
+    return CP_EINVAL;
+}
+
+int cp_config_set(cp_config *c, const char *assignment, cp_diag *d) {
+    const char *dot = strchr(assignment, '.');
+    const char *eq = strchr(assignment, '=');
+    if (dot == NULL || eq == NULL || dot > eq || dot == assignment || eq == dot + 1) {
+        return cp_diag_set(d, CP_EINVAL, NULL, 0,
+                           "--set %s: expected section.key=value", assignment);
+    }
+    char section[64], name[64];
+    if ((size_t)(dot - assignment) >= sizeof section ||
+        (size_t)(eq - dot - 1) >= sizeof name) {
+        return cp_diag_set(d, CP_EINVAL, NULL, 0, "--set %s: name too long", assignment);
+    }
+    snprintf(section, sizeof section, "%.*s", (int)(dot - assignment), assignment);
+    snprintf(name, sizeof name, "%.*s", (int)(eq - dot - 1), dot + 1);
+    int rc = set_value(c, section, name, eq + 1, "--set", 0, NULL, d);
+    if (rc != CP_OK) {
+        /* "--set" is not a file: drop it from the location and name the override instead */
+        char msg[sizeof d->msg];
+        snprintf(msg, sizeof msg, "%s", d->msg);
+        cp_diag_set(d, rc, NULL, 0, "--set %.200s: %.300s", assignment, msg);
+    }
+    return rc;
+}
+
+int cp_config_validate(const cp_config *c, cp_diag *d) {
+    if (c->traffic.cav_share + c->traffic.chv_share > 1.0 + 1e-12) {
+        return cp_diag_set(d, CP_EINVAL, NULL, 0,
+                           "traffic.cav_share + traffic.chv_share = %g exceeds 1",
+                           c->traffic.cav_share + c->traffic.chv_share);
+    }
+    if (c->human.t_min_s > c->human.t_max_s) {
+        return cp_diag_set(d, CP_EINVAL, NULL, 0, "human.t_min_s = %g exceeds t_max_s = %g",
+                           c->human.t_min_s, c->human.t_max_s);
+    }
+    int rc = cp_pt_check(&c->powertrain, c->run.step_s, d);
+    if (rc != CP_OK) {
+        return rc;
+    }
+    return cp_acc_check(&c->acc, d);
+}
+
+/* Shortest text that reads back as the same double. */
+static void format_double(char *buf, size_t cap, double x) {
+    for (int prec = 6; prec <= 17; prec++) {
+        snprintf(buf, cap, "%.*g", prec, x);
+        if (strtod(buf, NULL) == x) {
+            return;
+        }
+    }
+}
+
+int cp_config_write(const cp_config *c, FILE *f) {
+    const char *section = "";
+    cp_config *mc = (cp_config *)c; /* field() is shared with the setters; we only read */
+    for (int i = 0; i < N_KEYS; i++) {
+        const key_def *k = &schema[i];
+        if (strcmp(section, k->section) != 0) {
+            fprintf(f, "%s[%s]\n", i ? "\n" : "", k->section);
+            section = k->section;
+        }
+        const void *p = field(mc, k);
+        char num[64];
+        switch (k->kind) {
+        case K_DOUBLE:
+            format_double(num, sizeof num, *(const double *)p);
+            fprintf(f, "%s = %s", k->name, num);
+            break;
+        case K_INT:
+            fprintf(f, "%s = %d", k->name, *(const int *)p);
+            break;
+        case K_BOOL:
+            fprintf(f, "%s = %s", k->name, *(const int *)p ? "true" : "false");
+            break;
+        case K_U64:
+            fprintf(f, "%s = %llu", k->name, (unsigned long long)*(const uint64_t *)p);
+            break;
+        case K_ENUM:
+            fprintf(f, "%s = %s", k->name, k->names[*(const int *)p]);
+            break;
+        case K_STRING:
+            fprintf(f, "%s = %s", k->name, (const char *)p);
+            break;
+        case K_PATH: {
+            const char *v = p;
+            char abs[PATH_MAX];
+            if (realpath(v, abs) != NULL) {
+                v = abs;
+            }
+            fprintf(f, "%s = %s", k->name, v);
+            break;
+        }
+        }
+        fprintf(f, "  ; %s%s\n", k->doc, c->set_[i] ? "" : " (default)");
+    }
+    return ferror(f) ? CP_EIO : CP_OK;
+}

@@ -1,0 +1,103 @@
+/*
+** config.h: the run configuration, read from INI files with libinih.
+**
+** One [section] per module; each key is a field name with its unit suffix and has a type,
+** a default and a range in one schema table (config.c). An unknown section or key, a value
+** of the wrong type or out of range, or a duplicate key is an error naming file:line.
+** Relative paths in a file are taken relative to that file's folder; in a --set override,
+** relative to the working directory. The resolved configuration can be written back as an
+** INI file that reproduces the run.
+*/
+#ifndef CP_CONFIG_H
+#define CP_CONFIG_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+#include "acc.h"
+#include "cp_err.h"
+#include "powertrain.h"
+
+#define CP_CFG_STR_MAX 1024
+
+/* Automated-vehicle functionality (spec 4). */
+typedef enum cp_functionality {
+    CP_FUNC_AV = 0,
+    CP_FUNC_CAV = 1,
+    CP_FUNC_CAVU = 2,
+    CP_FUNC_CAVU_LC = 3
+} cp_functionality;
+
+extern const char *const cp_functionality_names[]; /* "AV", "CAV", "CAVu", "CAVu-LC", NULL */
+
+typedef struct cp_run_cfg {
+    double duration_s; /* simulated time [s] (0, 1e6] */
+    double step_s;     /* tick [s] [0.001, 1]; the paper's 0.1 */
+    int fcd;           /* write fcd.xml [bool] */
+} cp_run_cfg;
+
+typedef struct cp_scenario_cfg {
+    char sumo_cfg[CP_CFG_STR_MAX];           /* SUMO .sumocfg with net and types [path] */
+    char route[CP_CFG_STR_MAX];              /* route id every vehicle drives [-] */
+    int lanes;                               /* lanes used, indices 0..lanes-1 [-] [1, 16] */
+    char leader_profile_dir[CP_CFG_STR_MAX]; /* folder with lane<i>.csv (t_s,v_mps) [path] */
+    double start_pos_m;                      /* lane position of the last vehicle [m] */
+} cp_scenario_cfg;
+
+typedef struct cp_traffic_cfg {
+    int vehicles;     /* vehicles behind the lane leaders [-] [0, 100000] */
+    double cav_share; /* share of automated vehicles (of the [cav] functionality) [-] [0,1] */
+    double chv_share; /* share of connected human-driven vehicles [-] [0, 1] */
+    uint64_t seed;    /* run seed: composition, every noise stream, SUMO's --seed [-] */
+} cp_traffic_cfg;
+
+typedef struct cp_cav_cfg {
+    int functionality; /* cp_functionality */
+} cp_cav_cfg;
+
+typedef struct cp_sensors_cfg {
+    double radar_range_sd_m;   /* radar range noise std [m] [0, 10], paper: 0.1 */
+    double radar_rate_sd_mps;  /* radar range-rate noise std [m/s] [0, 10], paper: 0.1 */
+    double radar_max_range_m;  /* radar range [m] (0, 1000], chosen: 200 */
+} cp_sensors_cfg;
+
+typedef struct cp_human_cfg {
+    double t_min_s; /* per-driver time headway T ~ U[t_min, t_max] [s], paper Table III */
+    double t_max_s;
+} cp_human_cfg;
+
+typedef struct cp_config {
+    cp_run_cfg run;
+    cp_scenario_cfg scenario;
+    cp_traffic_cfg traffic;
+    cp_cav_cfg cav;
+    cp_acc_params acc;
+    cp_pt_params powertrain;
+    cp_sensors_cfg sensors;
+    cp_human_cfg human;
+    /* which keys were set explicitly (by file or --set), indexed like the schema */
+    unsigned char set_[128];
+} cp_config;
+
+/* Fills c with every default. */
+void cp_config_defaults(cp_config *c);
+
+/* Reads an INI file over c. Returns CP_OK, CP_EIO (unreadable; d names the file) or
+** CP_EINVAL (d names file:line and the key). Stops at the first error. */
+int cp_config_load(cp_config *c, const char *path, cp_diag *d);
+
+/* Applies one "section.key=value" override (from --set). */
+int cp_config_set(cp_config *c, const char *assignment, cp_diag *d);
+
+/* Cross-key checks, made once after loading and overrides (shares sum to at most 1, the
+** powertrain delay fits the step, ...). */
+int cp_config_validate(const cp_config *c, cp_diag *d);
+
+/* Writes the resolved configuration as INI, every key with its unit and range. */
+int cp_config_write(const cp_config *c, FILE *f);
+
+/* Number of schema rows, and the i-th row's "section.key" (for tests and docs). */
+int cp_config_key_count(void);
+const char *cp_config_key_name(int i, char *buf, size_t cap);
+
+#endif

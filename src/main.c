@@ -1,0 +1,65 @@
+/*
+** main.c: the cavplatoon command line.
+**
+**   cavplatoon run CONFIG [--set section.key=value]... [--out DIR] [--trace] [--gui]
+**
+** Each subcommand lives in its own cli_<name>.c; this file only dispatches.
+*/
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+
+typedef struct command {
+    const char *name;
+    int (*fn)(int argc, char **argv);
+    const char *usage;
+} command;
+
+static const command commands[] = {
+    {"run", cp_cmd_run,
+     "run CONFIG [--set section.key=value]... [--out DIR] [--trace] [--gui]"},
+};
+
+static void usage(FILE *f) {
+    fprintf(f, "usage:\n");
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++) {
+        fprintf(f, "  cavplatoon %s\n", commands[i].usage);
+    }
+}
+
+void cp_cli_error(const cp_diag *d) {
+    char line[1024];
+    cp_diag_format(d, line, sizeof line);
+    fprintf(stderr, "cavplatoon: %s\n", line);
+}
+
+int cp_cli_exit_code(int status) {
+    switch (status) {
+    case CP_OK:
+        return CP_EXIT_OK;
+    case CP_EINVAL:
+    case CP_EIO:
+    case CP_ENOTFOUND:
+        return CP_EXIT_USAGE;
+    case CP_EINTR:
+        return CP_EXIT_INTERRUPTED;
+    default:
+        return CP_EXIT_RUNTIME;
+    }
+}
+
+int main(int argc, char **argv) {
+    if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
+        usage(argc < 2 ? stderr : stdout);
+        return argc < 2 ? CP_EXIT_USAGE : CP_EXIT_OK;
+    }
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++) {
+        if (strcmp(argv[1], commands[i].name) == 0) {
+            return commands[i].fn(argc - 1, argv + 1);
+        }
+    }
+    fprintf(stderr, "cavplatoon: unknown command '%s'\n", argv[1]);
+    usage(stderr);
+    return CP_EXIT_USAGE;
+}

@@ -1,0 +1,57 @@
+/*
+** sim.h: one run of the corridor: the step loop that couples the models to SUMO.
+**
+** Each 0.1 s tick: take one snapshot of every vehicle from the shim; for every automated
+** vehicle find its leader, measure it with the radar, compute the planner's command,
+** integrate the powertrain and send the resulting speed; drive every lane leader along its
+** profile; step SUMO; read departures, arrivals and collisions. This is the only src/ file
+** that calls the shim.
+*/
+#ifndef CP_SIM_H
+#define CP_SIM_H
+
+#include <stdio.h>
+
+#include "config.h"
+#include "cp_err.h"
+
+/* What a run reports (summary.json). */
+typedef struct cp_run_result {
+    char sumo_version[64];
+    unsigned long long sumo_seed;
+    int vehicles;          /* vehicles inserted, lane leaders included */
+    int n_leaders, n_auto, n_chv, n_thv;
+    int collisions;        /* collision events SUMO reported */
+    int insertion_refused; /* vehicles SUMO never inserted */
+    long steps;
+    double sim_time_s;
+    double wall_time_s;
+    double speed_tracking_max_error_mps; /* max |v_SUMO - v_powertrain| over automated */
+    double mode_share[3];                /* share of automated-vehicle time in ACC/CACC/CACCu */
+} cp_run_result;
+
+typedef struct cp_sim_opts {
+    const char *out_dir;   /* where fcd.xml and trace go (must exist) */
+    int gui;               /* start sumo-gui instead of sumo (libtraci build only) */
+    FILE *trace;           /* per-tick trace of automated vehicles, or NULL */
+} cp_sim_opts;
+
+/* Runs cfg to the end. Returns CP_OK, or an error with d filled (file:line when an input
+** file is at fault). r is filled as far as the run got. */
+int cp_sim_run(const cp_config *cfg, const cp_sim_opts *o, cp_run_result *r, cp_diag *d);
+
+/* The control-mode names written to FCD (parameter ctrl) and their numeric ids (ctrl_id). */
+typedef enum cp_ctrl {
+    CP_CTRL_ACC = 0,
+    CP_CTRL_CACC = 1,
+    CP_CTRL_CACCU = 2,
+    CP_CTRL_HUMAN = 3,
+    CP_CTRL_LEAD = 4
+} cp_ctrl;
+extern const char *const cp_ctrl_names[];
+
+#endif
+
+#include <signal.h>
+/* Set (by a signal handler) to make cp_sim_run stop at the next tick with CP_EINTR. */
+extern volatile sig_atomic_t cp_sim_stop_requested;

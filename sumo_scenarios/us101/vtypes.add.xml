@@ -1,0 +1,39 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- Vehicle types of the US-101 corridor.
+
+     Human drivers (THV, CHV) are SUMO's EIDM with the mapping of spec (MODELS.md) 6.6:
+     IDM parameters of paper Table III (v_d 25 m/s, s0 2 m, a = b = 4 m/s^2, b_e 8 m/s^2,
+     exponent 4), the Human Driver Model estimation errors (sigmagap 0.10 and sigmaleader
+     0.02 compensate SUMO's std-0.5 Wiener process for V_s = 0.05 and sigma_r = 0.01, with
+     tPersEstimate 20 s), no driving error, treaction 0.9 s, and CAH, jerk limit and drive-off
+     shaping switched off. The per-driver time headway T ~ U[1, 2] s is drawn by cavplatoon
+     and set on each vehicle (Vehicle.setTau); tau here is the mean. No human changes lanes.
+
+     Automated types (AV, CAV, CAVu, CAVu-LC) and the lane leaders (LEAD) are driven by
+     cavplatoon through the shim in speed mode 0: their car-following model is never
+     consulted for speed, only for insertion. speedFactor 1 / speedDev 0 as SUMO-NOTES asks. -->
+<additional>
+    <vType id="THV" vClass="passenger" length="5" width="1.8" minGap="2" accel="4" decel="4"
+           emergencyDecel="8" apparentDecel="8" maxSpeed="25" speedFactor="1" speedDev="0"
+           tau="1.5" carFollowModel="EIDM" delta="4" sigmagap="0.10" sigmaleader="0.02"
+           tPersEstimate="20" sigmaerror="0" tPersDrive="3" treaction="0.9" ccoolness="0"
+           jerkmax="1000" taccmax="0" startupDelay="0" lcStrategic="-1" lcSpeedGain="0"
+           lcKeepRight="0" lcCooperative="0" color="170,170,170"/>
+    <vType id="CHV" vClass="passenger" length="5" width="1.8" minGap="2" accel="4" decel="4"
+           emergencyDecel="8" apparentDecel="8" maxSpeed="25" speedFactor="1" speedDev="0"
+           tau="1.5" carFollowModel="EIDM" delta="4" sigmagap="0.10" sigmaleader="0.02"
+           tPersEstimate="20" sigmaerror="0" tPersDrive="3" treaction="0.9" ccoolness="0"
+           jerkmax="1000" taccmax="0" startupDelay="0" lcStrategic="-1" lcSpeedGain="0"
+           lcKeepRight="0" lcCooperative="0" color="90,160,255"/>
+    <vType id="AV" vClass="passenger" length="5" width="1.8" minGap="2" accel="4" decel="8"
+           emergencyDecel="8" maxSpeed="33" speedFactor="1" speedDev="0" color="255,140,0"/>
+    <vType id="CAV" vClass="passenger" length="5" width="1.8" minGap="2" accel="4" decel="8"
+           emergencyDecel="8" maxSpeed="33" speedFactor="1" speedDev="0" color="255,140,0"/>
+    <vType id="CAVu" vClass="passenger" length="5" width="1.8" minGap="2" accel="4" decel="8"
+           emergencyDecel="8" maxSpeed="33" speedFactor="1" speedDev="0" color="255,140,0"/>
+    <vType id="CAVu-LC" vClass="passenger" length="5" width="1.8" minGap="2" accel="4"
+           decel="8" emergencyDecel="8" maxSpeed="33" speedFactor="1" speedDev="0"
+           color="255,140,0"/>
+    <vType id="LEAD" vClass="passenger" length="5" width="1.8" minGap="2" accel="4" decel="8"
+           emergencyDecel="8" maxSpeed="33" speedFactor="1" speedDev="0" color="40,40,40"/>
+</additional>

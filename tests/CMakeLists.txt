@@ -1,0 +1,23 @@
+# Unit tests: every tests/test_<module>.c is one cmocka executable linked against cp_core
+# only (no SUMO), labelled "unit". SUMO integration tests are scripts or programs that run
+# the real CLI; they are labelled "sumo" and registered below by name.
+pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+
+file(GLOB CP_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
+foreach(src ${CP_UNIT_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE cp_core PkgConfig::CMOCKA)
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES LABELS unit TIMEOUT 300
+                       ENVIRONMENT "CP_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endforeach()
+
+# Integration tests: shell scripts tests/itest_<name>.sh, run with the built CLI.
+file(GLOB CP_SUMO_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/itest_*.sh)
+foreach(script ${CP_SUMO_TESTS})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME ${name} COMMAND bash ${script})
+  set_tests_properties(${name} PROPERTIES LABELS sumo TIMEOUT 900
+    ENVIRONMENT "CP_SOURCE_DIR=${CMAKE_SOURCE_DIR};CP_BUILD_DIR=${CMAKE_BINARY_DIR};CAVPLATOON=$<TARGET_FILE:cavplatoon>;SUMO_HOME=/usr/share/sumo;PYTHON=/usr/bin/python3")
+endforeach()
