@@ -13,6 +13,7 @@ enum {
 };
 
 int cp_cmd_run(int argc, char **argv);
+/* new subcommands go above this line */
 
 /* Prints "cavplatoon: <diag>" as one line on stderr. */
 void cp_cli_error(const cp_diag *d);

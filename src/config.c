@@ -100,6 +100,8 @@ static const key_def schema[] = {
     DBL("human", "t_min_s", human.t_min_s, 1, 0.1, 5, 0,
         "per-driver time headway T ~ U[t_min_s, t_max_s] [s] [0.1, 5]"),
     DBL("human", "t_max_s", human.t_max_s, 2, 0.1, 5, 0, "see t_min_s [s] [0.1, 5]"),
+
+    /* new sections go above this line */
 };
 
 #define N_KEYS ((int)(sizeof schema / sizeof schema[0]))

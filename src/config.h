@@ -75,6 +75,7 @@ typedef struct cp_config {
     cp_pt_params powertrain;
     cp_sensors_cfg sensors;
     cp_human_cfg human;
+    /* new sections go above this line */
     /* which keys were set explicitly (by file or --set), indexed like the schema */
     unsigned char set_[128];
 } cp_config;

@@ -19,6 +19,7 @@ typedef struct command {
 static const command commands[] = {
     {"run", cp_cmd_run,
      "run CONFIG [--set section.key=value]... [--out DIR] [--trace] [--gui]"},
+    /* new subcommands go above this line */
 };
 
 static void usage(FILE *f) {

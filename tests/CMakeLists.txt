@@ -21,3 +21,13 @@ foreach(script ${CP_SUMO_TESTS})
   set_tests_properties(${name} PROPERTIES LABELS sumo TIMEOUT 900
     ENVIRONMENT "CP_SOURCE_DIR=${CMAKE_SOURCE_DIR};CP_BUILD_DIR=${CMAKE_BINARY_DIR};CAVPLATOON=$<TARGET_FILE:cavplatoon>;SUMO_HOME=/usr/share/sumo;PYTHON=/usr/bin/python3")
 endforeach()
+
+# Tool tests: Python scripts tests/ttest_<name>.py run with Debian's /usr/bin/python3,
+# labelled "tools" (they may call the built CLI too).
+file(GLOB CP_TOOL_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ttest_*.py)
+foreach(script ${CP_TOOL_TESTS})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME ${name} COMMAND /usr/bin/python3 ${script})
+  set_tests_properties(${name} PROPERTIES LABELS tools TIMEOUT 900
+    ENVIRONMENT "CP_SOURCE_DIR=${CMAKE_SOURCE_DIR};CP_BUILD_DIR=${CMAKE_BINARY_DIR};CAVPLATOON=$<TARGET_FILE:cavplatoon>;SUMO_HOME=/usr/share/sumo;PYTHON=/usr/bin/python3")
+endforeach()
