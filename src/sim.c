@@ -15,7 +15,6 @@
 #include "profile.h"
 #include "sumo_shim.h"
 
-const char *const cp_ctrl_names[] = {"ACC", "CACC", "CACCu", "HUMAN", "LEAD"};
 volatile sig_atomic_t cp_sim_stop_requested = 0;
 
 /* Colours by control mode, for sumo-gui (FCD carries ctrl and ctrl_id). */

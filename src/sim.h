@@ -14,6 +14,7 @@
 
 #include "config.h"
 #include "cp_err.h"
+#include "modes.h"
 
 /* What a run reports (summary.json). */
 typedef struct cp_run_result {
@@ -40,15 +41,7 @@ typedef struct cp_sim_opts {
 ** file is at fault). r is filled as far as the run got. */
 int cp_sim_run(const cp_config *cfg, const cp_sim_opts *o, cp_run_result *r, cp_diag *d);
 
-/* The control-mode names written to FCD (parameter ctrl) and their numeric ids (ctrl_id). */
-typedef enum cp_ctrl {
-    CP_CTRL_ACC = 0,
-    CP_CTRL_CACC = 1,
-    CP_CTRL_CACCU = 2,
-    CP_CTRL_HUMAN = 3,
-    CP_CTRL_LEAD = 4
-} cp_ctrl;
-extern const char *const cp_ctrl_names[];
+
 
 #endif
 
