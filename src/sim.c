@@ -305,12 +305,16 @@ static int drive_auto(sim *s, veh *v, double t_s) {
     s->mode_time[mode] += c->run.step_s;
     s->auto_time += c->run.step_s;
     if (s->opts->trace != NULL) {
-        fprintf(s->opts->trace, "%.3f,%s,%s,%.9g,%.9g,%.9g\n", t_s + c->run.step_s, v->id,
+        /* labelled with the FCD time at which SUMO shows this speed (see tick()) */
+        fprintf(s->opts->trace, "%.3f,%s,%s,%.9g,%.9g,%.9g\n", t_s, v->id,
                 cp_ctrl_names[mode], u_sat, v->pt.a_mps2, v->pt.v_mps);
     }
     return sv_set_speed(s->sumo, v->id, v->v_cmd_mps);
 }
 
+/* One controller tick. t_s is Simulation.getTime() after the last step: the time of the
+** step about to be computed. SUMO's outputs label the state we snapshot now t_s - dt, and the
+** state our commands produce t_s, which is the time our trace uses. */
 static int tick(sim *s, double t_s, cp_diag *d) {
     const cp_config *c = s->cfg;
     size_t n = 0;

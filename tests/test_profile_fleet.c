@@ -1,0 +1,94 @@
+/* test_profile_fleet.c: leader profiles, composition draw and the id map. */
+#include "test_util.h"
+
+#include <string.h>
+#include <unistd.h>
+
+#include "fleet.h"
+#include "idmap.h"
+#include "profile.h"
+
+static void test_profile_interpolates(void **state) {
+    (void)state;
+    char path[64];
+    write_temp(path, sizeof path, "t_s,v_mps\n0,10\n1,12\n3,12\n");
+    cp_profile p;
+    cp_diag d;
+    assert_int_equal(cp_profile_load(&p, path, &d), CP_OK);
+    assert_int_equal(p.n, 3);
+    assert_near(cp_profile_speed(&p, 0.5), 11.0, 1e-12);
+    assert_near(cp_profile_speed(&p, 2.0), 12.0, 1e-12);
+    assert_near(cp_profile_speed(&p, 99.0), 12.0, 1e-12);
+    assert_near(cp_profile_duration(&p), 3.0, 0);
+    cp_profile_free(&p);
+    unlink(path);
+}
+
+static void expect_profile_error(const char *text, int line) {
+    char path[64];
+    write_temp(path, sizeof path, text);
+    cp_profile p;
+    cp_diag d;
+    assert_int_equal(cp_profile_load(&p, path, &d), CP_EINVAL);
+    assert_int_equal(d.line, line);
+    unlink(path);
+}
+
+static void test_profile_errors(void **state) {
+    (void)state;
+    expect_profile_error("time,speed\n0,1\n", 1);
+    expect_profile_error("t_s,v_mps\n0,1\n0,2\n", 3);
+    expect_profile_error("t_s,v_mps\n0,1\n1,x\n", 3);
+    expect_profile_error("t_s,v_mps\n0,-1\n", 2);
+    expect_profile_error("t_s,v_mps\n1,5\n", 2);
+    expect_profile_error("t_s,v_mps\n", 1);
+}
+
+static void test_fleet_counts_and_shuffle(void **state) {
+    (void)state;
+    cp_kind k[100], k2[100], k3[100];
+    assert_int_equal(cp_fleet_draw(k, 100, 0.1, 0.05, 7), CP_OK);
+    int counts[4] = {0};
+    for (int i = 0; i < 100; i++) {
+        counts[k[i]]++;
+    }
+    assert_int_equal(counts[CP_KIND_AUTO], 10);
+    assert_int_equal(counts[CP_KIND_CHV], 5);
+    assert_int_equal(counts[CP_KIND_THV], 85);
+    assert_int_equal(cp_fleet_draw(k2, 100, 0.1, 0.05, 7), CP_OK);
+    assert_memory_equal(k, k2, sizeof k);
+    assert_int_equal(cp_fleet_draw(k3, 100, 0.1, 0.05, 8), CP_OK);
+    assert_true(memcmp(k, k3, sizeof k) != 0);
+    assert_int_equal(cp_fleet_draw(k, 100, 0.7, 0.5, 1), CP_EINVAL);
+    int a, c;
+    cp_fleet_counts(100, 0.01, 0.01, &a, &c);
+    assert_int_equal(a, 1);
+    assert_int_equal(c, 1);
+}
+
+static void test_idmap(void **state) {
+    (void)state;
+    cp_idmap m;
+    assert_int_equal(cp_idmap_init(&m, 1000), CP_OK);
+    char id[32];
+    for (int i = 0; i < 1000; i++) {
+        snprintf(id, sizeof id, "veh.%d", i);
+        assert_int_equal(cp_idmap_put(&m, id, i * 3), CP_OK);
+    }
+    for (int i = 0; i < 1000; i++) {
+        snprintf(id, sizeof id, "veh.%d", i);
+        assert_int_equal(cp_idmap_get(&m, id), i * 3);
+    }
+    assert_int_equal(cp_idmap_get(&m, "missing"), -1);
+    assert_int_equal(cp_idmap_put(&m, "veh.5", 1), CP_OK);
+    assert_int_equal(cp_idmap_get(&m, "veh.5"), 1);
+    cp_idmap_free(&m);
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_profile_interpolates), cmocka_unit_test(test_profile_errors),
+        cmocka_unit_test(test_fleet_counts_and_shuffle), cmocka_unit_test(test_idmap),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
