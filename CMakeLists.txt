@@ -61,6 +61,7 @@ set_target_properties(cavplatoon PROPERTIES LINKER_LANGUAGE CXX)
 add_executable(cavplatoon-traci ${CP_SIM_SRC})
 target_link_libraries(cavplatoon-traci PRIVATE cp_core sv_shim_traci)
 set_target_properties(cavplatoon-traci PROPERTIES LINKER_LANGUAGE CXX)
+target_compile_definitions(cavplatoon-traci PRIVATE CP_TRACI_BUILD=1)
 
 enable_testing()
 add_subdirectory(tests)

@@ -105,6 +105,35 @@ static void print_table(const cp_config *c, const cp_run_result *r, const char *
     printf("  %-28s %s\n", "SUMO", r->sumo_version);
 }
 
+/* --gui: sumo-gui is driven over TraCI, so the libsumo binary hands the whole command line
+** to its sibling cavplatoon-traci (same sources, shim linked against libtraci). Without a
+** display there is nothing to show: one clear line and exit 1. full_argv is main's argv. */
+static int check_gui(char **full_argv) {
+    const char *display = getenv("DISPLAY");
+    if (display == NULL || display[0] == '\0') {
+        fprintf(stderr, "cavplatoon: --gui needs a display, and DISPLAY is not set "
+                        "(run without --gui for a headless run, or under xvfb-run)\n");
+        return CP_EXIT_RUNTIME;
+    }
+#ifndef CP_TRACI_BUILD
+    char self[4096];
+    ssize_t n = readlink("/proc/self/exe", self, sizeof self - 32);
+    if (n <= 0) {
+        fprintf(stderr, "cavplatoon: --gui: cannot locate the executable\n");
+        return CP_EXIT_RUNTIME;
+    }
+    self[n] = '\0';
+    char *slash = strrchr(self, '/');
+    snprintf(slash + 1, sizeof self - (size_t)(slash + 1 - self), "cavplatoon-traci");
+    execv(self, full_argv);
+    fprintf(stderr, "cavplatoon: --gui: cannot start %s: %s\n", self, strerror(errno));
+    return CP_EXIT_RUNTIME;
+#else
+    (void)full_argv;
+    return CP_EXIT_OK;
+#endif
+}
+
 static int usage_error(const char *msg) {
     fprintf(stderr, "cavplatoon: %s\n", msg);
     fprintf(stderr, "usage: cavplatoon run CONFIG [--set section.key=value]... [--out DIR] "
@@ -142,6 +171,12 @@ int cp_cmd_run(int argc, char **argv) {
     }
     if (config_path == NULL) {
         return usage_error("missing CONFIG");
+    }
+    if (gui) {
+        int grc = check_gui(argv - 1);
+        if (grc != CP_EXIT_OK) {
+            return grc;
+        }
     }
     cp_config cfg;
     cp_diag d;
