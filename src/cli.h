@@ -13,6 +13,9 @@ enum {
 };
 
 int cp_cmd_run(int argc, char **argv);
+int cp_cmd_svis_mc(int argc, char **argv);
+int cp_cmd_stability(int argc, char **argv);
+int cp_cmd_stitch(int argc, char **argv);
 /* new subcommands go above this line */
 
 /* Prints "cavplatoon: <diag>" as one line on stderr. */

@@ -84,6 +84,9 @@ static json_t *summary_json(const cp_config *c, const cp_run_result *r) {
         json_object_set_new(ms, cp_ctrl_names[m], json_real(r->mode_share[m]));
     }
     json_object_set_new(j, "mode_share", ms);
+    if (r->details != NULL) {
+        json_object_update(j, r->details);
+    }
     /* last, so that a comparison of two runs can drop one line */
     json_object_set_new(j, "wall_time_s", json_real(r->wall_time_s));
     return j;
@@ -254,9 +257,11 @@ int cp_cmd_run(int argc, char **argv) {
         rc = cp_diag_set(&d, CP_EIO, "trace_automated.csv", 0, "cannot write");
     }
     if (rc != CP_OK) {
+        json_decref(res.details);
         goto fail;
     }
     json_t *j = summary_json(&cfg, &res);
+    json_decref(res.details);
     snprintf(path, sizeof path, "%s/summary.json", partial);
     int jrc = json_dump_file(j, path, JSON_INDENT(2) | JSON_PRESERVE_ORDER |
                                           JSON_REAL_PRECISION(12));

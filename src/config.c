@@ -69,6 +69,9 @@ static const key_def schema[] = {
         "share of connected human-driven vehicles [-] [0, 1]"),
     {"traffic", "seed", K_U64, OFF(traffic.seed), 1, 0, 0, 0, NULL, NULL,
      "run seed: composition, noise streams, SUMO --seed [-] [0, 2^64)"},
+    {"traffic", "pattern", K_STRING, OFF(traffic.pattern), 0, 0, 0, 0, "random", NULL,
+     "'random' (shares drawn with the seed) or the kinds front to back, slot i in lane "
+     "i mod lanes: A automated, C CHV, T THV, e.g. ATATATAT [-]"},
 
     {"cav", "functionality", K_ENUM, OFF(cav.functionality), CP_FUNC_AV, 0, 0, 0, NULL,
      cp_functionality_names, "AV | CAV | CAVu | CAVu-LC (spec 4)"},
@@ -100,6 +103,83 @@ static const key_def schema[] = {
     DBL("human", "t_min_s", human.t_min_s, 1, 0.1, 5, 0,
         "per-driver time headway T ~ U[t_min_s, t_max_s] [s] [0.1, 5]"),
     DBL("human", "t_max_s", human.t_max_s, 2, 0.1, 5, 0, "see t_min_s [s] [0.1, 5]"),
+    {"human", "model", K_ENUM, OFF(human.model), CP_HUMAN_MODEL_SUMO, 0, 0, 0, NULL,
+     cp_human_model_names, "sumo | paper: SUMO's EIDM vType or the paper's driver (spec 6)"},
+    DBL("human", "tau_r_s", human.tau_r_s, 0.9, 0, 5, 0,
+        "reaction dead time tau_r [s] [0, 5], a whole number of steps, Table III"),
+    DBL("human", "ttc_s", human.ttc_s, 3.6, 0, 20, 0,
+        "emergency TTC threshold [s] [0, 20], Table III"),
+    DBL("human", "b_e_mps2", human.b_e_mps2, 8, 0, 20, LO_OPEN,
+        "emergency deceleration b_e [m/s^2] (0, 20], Table III"),
+    DBL("human", "v_d_mps", human.v_d_mps, 25, 0, 70, LO_OPEN,
+        "IDM desired speed v_d [m/s] (0, 70], Table III"),
+    DBL("human", "s0_m", human.s0_m, 2, 0, 20, 0,
+        "IDM jam distance s_0 [m] [0, 20], Table III"),
+    DBL("human", "a_mps2", human.a_mps2, 4, 0, 10, LO_OPEN,
+        "IDM maximum acceleration a [m/s^2] (0, 10], Table III"),
+    DBL("human", "b_mps2", human.b_mps2, 4, 0, 10, LO_OPEN,
+        "IDM comfortable deceleration b [m/s^2] (0, 10], Table III"),
+    DBL("human", "v_s", human.v_s, 0.05, 0, 1, 0,
+        "gap estimation error V_s [-] [0, 1], Table III"),
+    DBL("human", "sigma_r_per_s", human.sigma_r_per_s, 0.01, 0, 1, 0,
+        "relative-speed estimation error sigma_r [1/s] [0, 1], Table III"),
+    DBL("human", "tau_p_s", human.tau_p_s, 20, 0, 1000, LO_OPEN,
+        "estimation error persistence tau_p [s] (0, 1000], Table III"),
+    {"human", "emergency", K_ENUM, OFF(human.emergency), CP_HUMAN_EMERGENCY_BRAKE, 0, 0, 0,
+     NULL, cp_human_emergency_names,
+     "brake | idm: -b_e at once (reading A) or the undelayed IDM (reading B), spec 6.2"},
+
+    DBL("caccu", "alpha_per_s", caccu.alpha_per_s, 0.76, 0, 10, LO_OPEN,
+        "OVM headway gain alpha [1/s] (0, 10], paper Table II"),
+    DBL("caccu", "beta_per_s", caccu.beta_per_s, 0.51, 0, 10, 0,
+        "OVM relative-speed gain beta [1/s] [0, 10], paper Table II"),
+    DBL("caccu", "t_ovm_s", caccu.t_ovm_s, 0.57, 0, 10, LO_OPEN,
+        "OVM time headway T_ovm = 1/kappa [s] (0, 10], paper Table II"),
+
+    DBL("v2v", "gps_sd_m", v2v.gps_sd_m, 1, 0, 10, 0, "GPS error std per axis [m] [0, 10]"),
+    INT("v2v", "latency_steps", v2v.latency_steps, 0, 0, CP_V2V_RING - 2,
+        "message delivery delay [ticks] [0, 14]"),
+    DBL("v2v", "loss_prob", v2v.loss_prob, 0, 0, 1, 0, "message loss probability [-] [0, 1]"),
+    DBL("v2v", "max_age_s", v2v.max_age_s, 0.3, 0, 10, LO_OPEN,
+        "oldest V2V message a planner uses [s] (0, 10]"),
+    DBL("v2v", "range_m", v2v.range_m, 300, 0, 5000, LO_OPEN,
+        "V2V communication range [m] (0, 5000]"),
+
+    {"svis", "mode", K_ENUM, OFF(svis.mode), CP_SVIS_MODE_SVIS, 0, 0, 0, NULL,
+     cp_svis_mode_names, "svis | perfect: the identification model or the instant, "
+     "error-free baseline (spec 3.3)"},
+    DBL("svis", "alpha1", svis.alpha1, 0.011, 0, 1, LO_OPEN | HI_OPEN,
+        "P(true target outside the position region) [-] (0, 1), spec 3.2"),
+    DBL("svis", "alpha2", svis.alpha2, 0.0049, 0, 1, LO_OPEN | HI_OPEN,
+        "P(true target outside the speed region) [-] (0, 1), spec 3.2"),
+    INT("svis", "n_match", svis.n_match, 34, 1, 10000,
+        "consecutive matches that identify, n [-] [1, 10000], spec 3.3"),
+    INT("svis", "k_fail", svis.k_fail, 6, 1, 10000,
+        "failures that eliminate a candidate, k [-] [1, 10000], spec 3.3"),
+    INT("svis", "second_rate_div", svis.second_rate_div, 2, 1, 100,
+        "second predecessor tested every n-th tick [-] [1, 100], spec 3.3"),
+
+    DBL("lc", "p", lc.mobil.p, 0.2, 0, 1, 0, "MOBIL politeness p [-] [0, 1], spec 5.1"),
+    DBL("lc", "b_safe_mps2", lc.mobil.b_safe_mps2, 4, 0, 20, LO_OPEN,
+        "MOBIL safe deceleration b_safe [m/s^2] (0, 20], spec 5.1"),
+    DBL("lc", "delta_a_th_mps2", lc.mobil.delta_a_th_mps2, 0.1, -5, 5, 0,
+        "MOBIL switching threshold [m/s^2] [-5, 5], spec 5.1"),
+    DBL("lc", "min_interval_s", lc.min_interval_s, 3, 0, 600, 0,
+        "least time between one vehicle's lane changes [s] [0, 600], spec 5.2"),
+    DBL("lc", "duration_s", lc.duration_s, 0, 0, 30, 0,
+        "lane-change duration [s] [0, 30]: 0 = instant, spec 5.2"),
+
+    {"ngsim", "vehicles_csv", K_PATH, OFF(ngsim.vehicles_csv), 0, 0, 0, 0,
+     "sumo_scenarios/us101/data/ngsim_lane_vehicles.csv", NULL,
+     "NGSIM lane vehicles from tools/ngsim-extract (stitch.h) [path]"},
+    DBL("ngsim", "window_mps", ngsim.window_mps, 1.0, 0, 10, LO_OPEN,
+        "stitching speed-matching window [m/s] (0, 10], spec 9"),
+    DBL("ngsim", "min_segment_s", ngsim.min_segment_s, 10, 0, 600, 0,
+        "shortest real NGSIM segment [s] [0, 600], spec 9"),
+    DBL("ngsim", "bridge_a_mps2", ngsim.bridge_a_mps2, 0.2, 0, 5, LO_OPEN,
+        "bridge acceleration limit [m/s^2] (0, 5], spec 9"),
+    DBL("ngsim", "bridge_jerk_mps3", ngsim.bridge_jerk_mps3, 0.2, 0, 10, LO_OPEN,
+        "bridge jerk limit [m/s^3] (0, 10], spec 9"),
 
     /* new sections go above this line */
 };
@@ -393,6 +473,19 @@ int cp_config_validate(const cp_config *c, cp_diag *d) {
         return cp_diag_set(d, CP_EINVAL, NULL, 0,
                            "traffic.cav_share + traffic.chv_share = %g exceeds 1",
                            c->traffic.cav_share + c->traffic.chv_share);
+    }
+    if (strcmp(c->traffic.pattern, "random") != 0) {
+        for (const char *q = c->traffic.pattern; *q != '\0'; q++) {
+            if (*q != 'A' && *q != 'C' && *q != 'T') {
+                return cp_diag_set(d, CP_EINVAL, NULL, 0, "traffic.pattern = '%s': '%c' is "
+                                   "not A, C or T", c->traffic.pattern, *q);
+            }
+        }
+        if ((int)strlen(c->traffic.pattern) != c->traffic.vehicles) {
+            return cp_diag_set(d, CP_EINVAL, NULL, 0, "traffic.pattern has %d kinds but "
+                               "traffic.vehicles = %d", (int)strlen(c->traffic.pattern),
+                               c->traffic.vehicles);
+        }
     }
     if (c->human.t_min_s > c->human.t_max_s) {
         return cp_diag_set(d, CP_EINVAL, NULL, 0, "human.t_min_s = %g exceeds t_max_s = %g",

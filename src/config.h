@@ -15,8 +15,13 @@
 #include <stdio.h>
 
 #include "acc.h"
+#include "caccu.h"
 #include "cp_err.h"
+#include "human.h"
+#include "lanechange.h"
 #include "powertrain.h"
+#include "svis.h"
+#include "v2v.h"
 
 #define CP_CFG_STR_MAX 1024
 
@@ -49,6 +54,7 @@ typedef struct cp_traffic_cfg {
     double cav_share; /* share of automated vehicles (of the [cav] functionality) [-] [0,1] */
     double chv_share; /* share of connected human-driven vehicles [-] [0, 1] */
     uint64_t seed;    /* run seed: composition, every noise stream, SUMO's --seed [-] */
+    char pattern[CP_CFG_STR_MAX]; /* "random", or kinds front to back: A, C, T [-] */
 } cp_traffic_cfg;
 
 typedef struct cp_cav_cfg {
@@ -64,7 +70,29 @@ typedef struct cp_sensors_cfg {
 typedef struct cp_human_cfg {
     double t_min_s; /* per-driver time headway T ~ U[t_min, t_max] [s], paper Table III */
     double t_max_s;
+    /* the paper's driver (human.h, spec 6); cp_human_params_from_cfg() maps these */
+    int model;            /* cp_human_model: sumo (EIDM vType) | paper (human.h) */
+    double tau_r_s;       /* reaction dead time [s] [0, 5], Table III: 0.9 */
+    double ttc_s;         /* emergency TTC threshold [s] [0, 20], Table III: 3.6 */
+    double b_e_mps2;      /* emergency deceleration [m/s^2] (0, 20], Table III: 8 */
+    double v_d_mps;       /* IDM desired speed [m/s] (0, 70], Table III: 25 */
+    double s0_m;          /* IDM jam distance [m] [0, 20], Table III: 2 */
+    double a_mps2;        /* IDM maximum acceleration [m/s^2] (0, 10], Table III: 4 */
+    double b_mps2;        /* IDM comfortable deceleration [m/s^2] (0, 10], Table III: 4 */
+    double v_s;           /* gap estimation error V_s [-] [0, 1], Table III: 0.05 */
+    double sigma_r_per_s; /* relative-speed error sigma_r [1/s] [0, 1], Table III: 0.01 */
+    double tau_p_s;       /* error persistence tau_p [s] (0, 1000], Table III: 20 */
+    int emergency;        /* cp_human_emergency: brake (reading A) | idm (reading B) */
 } cp_human_cfg;
+
+/* [ngsim]: the NGSIM data and the stitching of lane-leader profiles (stitch.h, spec 9). */
+typedef struct cp_ngsim_cfg {
+    char vehicles_csv[CP_CFG_STR_MAX]; /* tools/ngsim-extract's lane vehicles [path] */
+    double window_mps;       /* matching window [m/s] (0, 10], paper: 1 */
+    double min_segment_s;    /* shortest real segment [s] [0, 600], paper: 10 */
+    double bridge_a_mps2;    /* bridge |a| limit [m/s^2] (0, 5], paper: 0.2 */
+    double bridge_jerk_mps3; /* bridge |jerk| limit [m/s^3] (0, 10], paper: 0.2 */
+} cp_ngsim_cfg;
 
 typedef struct cp_config {
     cp_run_cfg run;
@@ -75,6 +103,11 @@ typedef struct cp_config {
     cp_pt_params powertrain;
     cp_sensors_cfg sensors;
     cp_human_cfg human;
+    cp_caccu_params caccu; /* [caccu], caccu.h */
+    cp_v2v_params v2v;     /* [v2v], v2v.h */
+    cp_svis_cfg svis;      /* [svis], svis.h */
+    cp_lc_params lc;       /* [lc], lanechange.h */
+    cp_ngsim_cfg ngsim;    /* [ngsim], stitch.h */
     /* new sections go above this line */
     /* which keys were set explicitly (by file or --set), indexed like the schema */
     unsigned char set_[128];

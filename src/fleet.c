@@ -3,6 +3,7 @@
 
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 void cp_fleet_counts(int n, double cav_share, double chv_share, int *n_auto, int *n_chv) {
     *n_auto = (int)floor(cav_share * n + 0.5);
@@ -41,5 +42,27 @@ int cp_fleet_draw(cp_kind *kinds, int n, double cav_share, double chv_share, uin
         kinds[i] = (cp_kind)tmp[i];
     }
     free(tmp);
+    return CP_OK;
+}
+
+int cp_fleet_from_pattern(cp_kind *kinds, int n, const char *pattern) {
+    if ((int)strlen(pattern) != n) {
+        return CP_EINVAL;
+    }
+    for (int i = 0; i < n; i++) {
+        switch (pattern[i]) {
+        case 'A':
+            kinds[i] = CP_KIND_AUTO;
+            break;
+        case 'C':
+            kinds[i] = CP_KIND_CHV;
+            break;
+        case 'T':
+            kinds[i] = CP_KIND_THV;
+            break;
+        default:
+            return CP_EINVAL;
+        }
+    }
     return CP_OK;
 }

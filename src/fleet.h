@@ -30,6 +30,10 @@ void cp_fleet_counts(int n, double cav_share, double chv_share, int *n_auto, int
 ** of `seed`. Returns CP_EINVAL if the shares do not fit. */
 int cp_fleet_draw(cp_kind *kinds, int n, double cav_share, double chv_share, uint64_t seed);
 
+/* Fills kinds[0..n-1] from a pattern of 'A' (automated), 'C' (CHV) and 'T' (THV) of
+** length n. Returns CP_EINVAL for another letter or length. */
+int cp_fleet_from_pattern(cp_kind *kinds, int n, const char *pattern);
+
 /* Fisher-Yates shuffle of ints with r. */
 void cp_fleet_shuffle(int *a, int n, cp_rng *r);
 

@@ -19,6 +19,14 @@ typedef struct command {
 static const command commands[] = {
     {"run", cp_cmd_run,
      "run CONFIG [--set section.key=value]... [--out DIR] [--trace] [--gui]"},
+    {"svis-mc", cp_cmd_svis_mc,
+     "svis-mc --trials N --seed S [--threads T] [--config FILE] "
+     "[--set section.key=value]..."},
+    {"stability", cp_cmd_stability,
+     "stability [--set section.key=value]... [--plot FILE.png]"},
+    {"stitch", cp_cmd_stitch,
+     "stitch --seed S [--lanes 5] [--duration-s 1200] [--data FILE] [--config FILE] "
+     "--out DIR"},
     /* new subcommands go above this line */
 };
 

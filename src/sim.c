@@ -7,13 +7,7 @@
 #include <string.h>
 #include <time.h>
 
-#include "acc.h"
-#include "cp_rng.h"
-#include "fleet.h"
-#include "idmap.h"
-#include "powertrain.h"
-#include "profile.h"
-#include "sumo_shim.h"
+#include "sim_int.h"
 
 volatile sig_atomic_t cp_sim_stop_requested = 0;
 
@@ -26,42 +20,9 @@ static const int ctrl_rgb[][3] = {
     {40, 40, 40},    /* LEAD */
 };
 
-enum veh_state { VEH_PENDING = 0, VEH_DRIVING = 1, VEH_GONE = 2 };
-
-typedef struct veh {
-    char id[SV_ID_MAX];
-    cp_kind kind;
-    int lane;
-    double tau_s;     /* humans: own time headway [s] */
-    double length_m;
-    double depart_s;  /* simulation time of insertion [s] */
-    int state;        /* enum veh_state */
-    int snap;         /* index in this tick's snapshot, -1 when absent */
-    cp_ctrl ctrl;
-    cp_pt_state pt;
-    cp_rng radar;
-    double v_cmd_mps; /* speed commanded for the end of the current step */
-    int commanded;
-} veh;
-
-typedef struct sim {
-    const cp_config *cfg;
-    const cp_sim_opts *opts;
-    cp_run_result *res;
-    sv_sim *sumo;
-    veh *v;
-    int nv;
-    cp_idmap ids;
-    cp_profile *profiles;
-    sv_vehicle *snap;
-    size_t snap_cap, nsnap;
-    char (*idbuf)[SV_ID_MAX];
-    size_t idbuf_cap;
-    sv_collision *coll;
-    size_t coll_cap;
-    double mode_time[3];
-    double auto_time;
-} sim;
+int sim_index(const sim *s, const char *id) {
+    return cp_idmap_get(&s->ids, id);
+}
 
 static int sumo_fail(sim *s, int rc, const char *what, cp_diag *d) {
     return cp_diag_set(d, rc, NULL, 0, "SUMO: %s: %s", what, sv_errmsg(s->sumo));
@@ -123,8 +84,11 @@ static int build_fleet(sim *s, cp_diag *d) {
         free(kinds);
         return cp_diag_set(d, CP_ENOMEM, NULL, 0, "out of memory");
     }
-    if (cp_fleet_draw(kinds, n, c->traffic.cav_share, c->traffic.chv_share,
-                      c->traffic.seed) != CP_OK) {
+    int frc = strcmp(c->traffic.pattern, "random") == 0
+                  ? cp_fleet_draw(kinds, n, c->traffic.cav_share, c->traffic.chv_share,
+                                  c->traffic.seed)
+                  : cp_fleet_from_pattern(kinds, n, c->traffic.pattern);
+    if (frc != CP_OK) {
         free(kinds);
         return cp_diag_set(d, CP_EINVAL, NULL, 0, "traffic shares do not fit");
     }
@@ -154,6 +118,17 @@ static int build_fleet(sim *s, cp_diag *d) {
                   : v->kind == CP_KIND_AUTO ? CP_CTRL_ACC
                                             : CP_CTRL_HUMAN;
         cp_rng_seed(&v->radar, c->traffic.seed, cp_rng_stream(CP_RNG_RADAR, (uint64_t)i));
+        v->connected = v->kind == CP_KIND_CHV ||
+                       (v->kind == CP_KIND_AUTO && c->cav.functionality != CP_FUNC_AV);
+        if (v->connected) {
+            cp_v2v_channel_init(&v->v2v, &c->v2v, i, c->traffic.seed, c->run.step_s);
+        }
+        if (v->kind == CP_KIND_AUTO) {
+            cp_metrics_vehicle_init(&v->metrics, v->kind, c->acc.th_s, c->acc.r_m);
+        } else {
+            /* humans: their own spacing policy, s0 (paper Table III) and own T */
+            cp_metrics_vehicle_init(&v->metrics, v->kind, v->tau_s, 2.0);
+        }
         if (cp_idmap_put(&s->ids, v->id, i) != CP_OK) {
             return cp_diag_set(d, CP_ENOMEM, NULL, 0, "id map full");
         }
@@ -200,7 +175,7 @@ static int insert_fleet(sim *s, cp_diag *d) {
     return rc;
 }
 
-static int set_ctrl(sim *s, veh *v, cp_ctrl ctrl) {
+int sim_set_ctrl(sim *s, veh *v, cp_ctrl ctrl) {
     char num[8];
     snprintf(num, sizeof num, "%d", (int)ctrl);
     int rc = sv_set_param(s->sumo, v->id, "ctrl", cp_ctrl_names[ctrl]);
@@ -227,8 +202,7 @@ static int on_departed(sim *s, veh *v, double t_s, cp_diag *d) {
         rc = sv_take_control(s->sumo, v->id);
         if (v->kind == CP_KIND_AUTO) {
             /* departure speed is the lane leader's initial speed; steady state */
-            double v0 = cp_profile_speed(&s->profiles[v->lane], 0.0);
-            cp_pt_init(&v->pt, &s->cfg->powertrain, s->cfg->run.step_s, v0, 0.0);
+            sim_cav_depart(s, v, cp_profile_speed(&s->profiles[v->lane], 0.0));
         }
     } else {
         rc = sv_freeze_lanes(s->sumo, v->id);
@@ -237,7 +211,7 @@ static int on_departed(sim *s, veh *v, double t_s, cp_diag *d) {
         }
     }
     if (rc == CP_OK) {
-        rc = set_ctrl(s, v, v->ctrl);
+        rc = sim_set_ctrl(s, v, v->ctrl);
     }
     return rc == CP_OK ? CP_OK : sumo_fail(s, rc, "cannot configure a departed vehicle", d);
 }
@@ -273,43 +247,60 @@ static int after_step(sim *s, double t_s, cp_diag *d) {
     return CP_OK;
 }
 
-/* One automated vehicle: measure the leader, plan, integrate, command. */
-static int drive_auto(sim *s, veh *v, double t_s) {
-    const cp_config *c = s->cfg;
-    const sv_vehicle *me = &s->snap[v->snap];
-    if (v->commanded) {
-        double err = fabs(me->v_mps - v->v_cmd_mps);
-        if (err > s->res->speed_tracking_max_error_mps) {
-            s->res->speed_tracking_max_error_mps = err;
+typedef struct x_key {
+    double x_m;
+    int index;
+} x_key;
+
+static int by_x(const void *a, const void *b) {
+    const x_key *ka = a, *kb = b;
+    if (ka->x_m != kb->x_m) {
+        return ka->x_m < kb->x_m ? -1 : 1;
+    }
+    return ka->index - kb->index; /* a total order, so the result is deterministic */
+}
+
+/* Spec 10 step 1: every connected vehicle present broadcasts its state (GPS noise drawn
+** from its own stream); the list of connected vehicles sorted by x serves the range
+** queries of SVIS. t_state_s is the time of the snapshot. */
+static int broadcast(sim *s, double t_state_s, cp_diag *d) {
+    s->nconn = 0;
+    for (int i = 0; i < s->nv; i++) {
+        veh *v = &s->v[i];
+        v->sent_now = 0;
+        if (!v->connected || v->state != VEH_DRIVING || v->snap < 0) {
+            continue;
         }
+        const sv_vehicle *sn = &s->snap[v->snap];
+        v->sent_now = cp_v2v_send(&v->v2v, &s->cfg->v2v, t_state_s, sn->x_m, sn->y_m,
+                                  sn->v_mps, sn->a_mps2, &v->msg_now);
+        s->xkeys[s->nconn].x_m = sn->x_m;
+        s->xkeys[s->nconn].index = i;
+        s->nconn++;
     }
-    cp_leader_obs obs = {.found = 0};
-    if (me->has_leader && me->gap_m <= c->sensors.radar_max_range_m) {
-        int li = cp_idmap_get(&s->ids, me->leader);
-        const veh *ld = li >= 0 ? &s->v[li] : NULL;
-        if (ld != NULL && ld->snap >= 0) {
-            obs.found = 1;
-            obs.gap_m = me->gap_m + c->sensors.radar_range_sd_m * cp_rng_normal(&v->radar);
-            obs.range_rate_mps = s->snap[ld->snap].v_mps - v->pt.v_mps +
-                                 c->sensors.radar_rate_sd_mps * cp_rng_normal(&v->radar);
+    qsort(s->xkeys, (size_t)s->nconn, sizeof *s->xkeys, by_x);
+    for (int k = 0; k < s->nconn; k++) {
+        s->conn[k] = s->xkeys[k].index;
+    }
+    (void)d;
+    return CP_OK;
+}
+
+/* Spec 10 step 6: the metrics of every vehicle present (lane leaders excluded), from the
+** snapshot's true states. The acceleration is SUMO's over the step that led to this state. */
+static void record_metrics(sim *s, double t_state_s) {
+    for (int i = 0; i < s->nv; i++) {
+        veh *v = &s->v[i];
+        if (v->kind == CP_KIND_LEAD || v->state != VEH_DRIVING || v->snap < 0) {
+            continue;
         }
+        const sv_vehicle *sn = &s->snap[v->snap];
+        cp_metrics_sample m = {.t_s = t_state_s, .v_mps = sn->v_mps, .a_mps2 = sn->a_mps2,
+                               .ctrl = (int)v->ctrl, .has_leader = sn->has_leader,
+                               .gap_m = sn->has_leader ? sn->gap_m : 0.0};
+        cp_metrics_vehicle_update(&v->metrics, &s->metrics, &s->fuel, &m,
+                                  s->cfg->run.step_s);
     }
-    double u = cp_acc_command(&c->acc, &obs, v->pt.v_mps, v->pt.a_mps2);
-    cp_ctrl mode = CP_CTRL_ACC;
-    double u_sat = cp_pt_step(&v->pt, &c->powertrain, u, c->run.step_s);
-    v->v_cmd_mps = v->pt.v_mps;
-    v->commanded = 1;
-    if (mode != v->ctrl && set_ctrl(s, v, mode) != CP_OK) {
-        return CP_ESUMO;
-    }
-    s->mode_time[mode] += c->run.step_s;
-    s->auto_time += c->run.step_s;
-    if (s->opts->trace != NULL) {
-        /* labelled with the FCD time at which SUMO shows this speed (see tick()) */
-        fprintf(s->opts->trace, "%.3f,%s,%s,%.9g,%.9g,%.9g\n", t_s, v->id,
-                cp_ctrl_names[mode], u_sat, v->pt.a_mps2, v->pt.v_mps);
-    }
-    return sv_set_speed(s->sumo, v->id, v->v_cmd_mps);
 }
 
 /* One controller tick. t_s is Simulation.getTime() after the last step: the time of the
@@ -332,6 +323,9 @@ static int tick(sim *s, double t_s, cp_diag *d) {
             s->v[idx].snap = (int)i;
         }
     }
+    if ((rc = broadcast(s, t_s - c->run.step_s, d)) != CP_OK) {
+        return rc;
+    }
     for (int i = 0; i < s->nv; i++) {
         veh *v = &s->v[i];
         if (v->state != VEH_DRIVING || v->snap < 0) {
@@ -341,12 +335,13 @@ static int tick(sim *s, double t_s, cp_diag *d) {
             double tau = t_s - v->depart_s + c->run.step_s;
             rc = sv_set_speed(s->sumo, v->id, cp_profile_speed(&s->profiles[v->lane], tau));
         } else if (v->kind == CP_KIND_AUTO) {
-            rc = drive_auto(s, v, t_s);
+            rc = sim_cav_tick(s, v, t_s);
         }
         if (rc != CP_OK) {
             return sumo_fail(s, rc, "command", d);
         }
     }
+    record_metrics(s, t_s - c->run.step_s);
     return CP_OK;
 }
 
@@ -382,7 +377,7 @@ static int open_sumo(sim *s, cp_diag *d) {
         argv[argc++] = "--fcd-output.acceleration";
         argv[argc++] = "true";
         argv[argc++] = "--fcd-output.params";
-        argv[argc++] = "ctrl,ctrl_id";
+        argv[argc++] = "ctrl,ctrl_id,svis_front,svis_second,svis_left,svis_right";
         argv[argc++] = "--precision";
         argv[argc++] = "6";
     }
@@ -407,12 +402,139 @@ static void sim_free(sim *s) {
             cp_profile_free(&s->profiles[l]);
         }
     }
+    if (s->svis_events != NULL) {
+        fclose(s->svis_events);
+    }
+    for (int r = 0; r < SIM_ROLES; r++) {
+        free(s->svis_samples[r]);
+    }
     free(s->profiles);
     free(s->v);
     free(s->snap);
     free(s->idbuf);
     free(s->coll);
+    free(s->conn);
+    free(s->xkeys);
+    free(s->cands);
     cp_idmap_free(&s->ids);
+}
+
+/* Identification-time samples kept per role for the median and 90th percentile. */
+#define SIM_SVIS_SAMPLES 200000
+
+static int setup(sim *s, cp_diag *d) {
+    const cp_config *c = s->cfg;
+    s->snap_cap = (size_t)s->nv + 1024;
+    s->idbuf_cap = s->snap_cap;
+    s->coll_cap = 1024;
+    s->cands_cap = CP_SVIS_MAX_CANDS;
+    s->snap = calloc(s->snap_cap, sizeof *s->snap);
+    s->idbuf = calloc(s->idbuf_cap, sizeof *s->idbuf);
+    s->coll = calloc(s->coll_cap, sizeof *s->coll);
+    s->conn = calloc((size_t)s->nv, sizeof *s->conn);
+    s->xkeys = calloc((size_t)s->nv, sizeof *s->xkeys);
+    s->cands = calloc((size_t)s->cands_cap, sizeof *s->cands);
+    if (s->snap == NULL || s->idbuf == NULL || s->coll == NULL || s->conn == NULL ||
+        s->xkeys == NULL || s->cands == NULL) {
+        return cp_diag_set(d, CP_ENOMEM, NULL, 0, "out of memory");
+    }
+    int rc = cp_svis_params_derive(&s->svis, &c->svis, c->v2v.gps_sd_m,
+                                   c->sensors.radar_range_sd_m, c->sensors.radar_rate_sd_mps, d);
+    if (rc != CP_OK) {
+        return rc;
+    }
+    cp_svis_stats_init(&s->svis_stats);
+    for (int r = 0; r < SIM_ROLES; r++) {
+        s->svis_samples[r] = malloc(SIM_SVIS_SAMPLES * sizeof(double));
+        if (s->svis_samples[r] == NULL) {
+            return cp_diag_set(d, CP_ENOMEM, NULL, 0, "out of memory");
+        }
+        cp_svis_stats_set_buffer(&s->svis_stats, r, s->svis_samples[r], SIM_SVIS_SAMPLES);
+    }
+    char path[CP_CFG_STR_MAX + 64];
+    snprintf(path, sizeof path, "%s/svis_events.csv", s->opts->out_dir);
+    s->svis_events = fopen(path, "w");
+    if (s->svis_events == NULL || cp_svis_event_csv_header(s->svis_events) != CP_OK) {
+        return cp_diag_set(d, CP_EIO, path, 0, "cannot write");
+    }
+    s->metrics = cp_metrics_defaults();
+    s->fuel = cp_fuel_defaults();
+    return CP_OK;
+}
+
+static json_t *summary_of(cp_svis_samples *smp) {
+    cp_svis_summary sum = cp_svis_samples_summary(smp);
+    json_t *j = json_object();
+    json_object_set_new(j, "identifications", json_integer(sum.n));
+    json_object_set_new(j, "mean_s", isnan(sum.mean_s) ? json_null() : json_real(sum.mean_s));
+    json_object_set_new(j, "median_s",
+                        isnan(sum.median_s) ? json_null() : json_real(sum.median_s));
+    json_object_set_new(j, "p90_s", isnan(sum.p90_s) ? json_null() : json_real(sum.p90_s));
+    return j;
+}
+
+/* The run's "svis" and "metrics" objects, and the per-vehicle CSV. */
+static int report(sim *s, cp_diag *d) {
+    json_t *j = json_object();
+    json_t *sv = json_object();
+    cp_svis_stats *st = &s->svis_stats;
+    long ids = 0, verdicts = 0;
+    for (int r = 0; r < SIM_ROLES; r++) {
+        ids += st->identified[r];
+        verdicts += st->verdicts[r];
+    }
+    double er, ur;
+    cp_svis_stats_rates(st, -1, &er, &ur);
+    json_object_set_new(sv, "mode", json_string(cp_svis_mode_names[s->cfg->svis.mode]));
+    json_object_set_new(sv, "verdicts", json_integer(verdicts));
+    json_object_set_new(sv, "identifications", json_integer(ids));
+    json_object_set_new(sv, "front", summary_of(&st->time[CP_SVIS_ROLE_FRONT]));
+    json_object_set_new(sv, "second", summary_of(&st->time[CP_SVIS_ROLE_SECOND]));
+    long mis = 0, unusable = 0;
+    for (int r = 0; r < SIM_ROLES; r++) {
+        mis += st->misidentified[r];
+        unusable += st->unusable[r];
+    }
+    json_object_set_new(sv, "misidentifications", json_integer(mis));
+    json_object_set_new(sv, "misidentification_rate", json_real(er));
+    json_object_set_new(sv, "unusable", json_integer(unusable));
+    json_object_set_new(sv, "unusability_rate", json_real(ur));
+    json_object_set_new(j, "svis", sv);
+
+    cp_metrics_vehicle *mv = malloc((size_t)s->nv * sizeof *mv);
+    const char **ids_v = malloc((size_t)s->nv * sizeof *ids_v);
+    if (mv == NULL || ids_v == NULL) {
+        free(mv);
+        free(ids_v);
+        json_decref(j);
+        return cp_diag_set(d, CP_ENOMEM, NULL, 0, "out of memory");
+    }
+    for (int i = 0; i < s->nv; i++) {
+        mv[i] = s->v[i].metrics;
+        ids_v[i] = s->v[i].id;
+    }
+    cp_metrics_summary ms;
+    cp_metrics_aggregate(&ms, mv, s->nv);
+    int rc = cp_metrics_to_json(&ms, &s->metrics, j);
+    char path[CP_CFG_STR_MAX + 64];
+    snprintf(path, sizeof path, "%s/vehicles.csv", s->opts->out_dir);
+    FILE *f = rc == CP_OK ? fopen(path, "w") : NULL;
+    if (rc == CP_OK && f == NULL) {
+        rc = cp_diag_set(d, CP_EIO, path, 0, "cannot write");
+    } else if (rc == CP_OK) {
+        rc = cp_metrics_write_csv(f, mv, s->nv, ids_v, d);
+        if (fclose(f) != 0 && rc == CP_OK) {
+            rc = cp_diag_set(d, CP_EIO, path, 0, "cannot write");
+        }
+    }
+    free(mv);
+    free(ids_v);
+    if (rc != CP_OK) {
+        json_decref(j);
+        return rc;
+    }
+    s->res->details = j;
+    return CP_OK;
 }
 
 int cp_sim_run(const cp_config *cfg, const cp_sim_opts *o, cp_run_result *r, cp_diag *d) {
@@ -423,17 +545,10 @@ int cp_sim_run(const cp_config *cfg, const cp_sim_opts *o, cp_run_result *r, cp_
     if (rc == CP_OK) {
         rc = build_fleet(&s, d);
     }
-    if (rc != CP_OK) {
-        goto done;
+    if (rc == CP_OK) {
+        rc = setup(&s, d);
     }
-    s.snap_cap = (size_t)s.nv + 1024;
-    s.idbuf_cap = s.snap_cap;
-    s.coll_cap = 1024;
-    s.snap = calloc(s.snap_cap, sizeof *s.snap);
-    s.idbuf = calloc(s.idbuf_cap, sizeof *s.idbuf);
-    s.coll = calloc(s.coll_cap, sizeof *s.coll);
-    if (s.snap == NULL || s.idbuf == NULL || s.coll == NULL) {
-        rc = cp_diag_set(d, CP_ENOMEM, NULL, 0, "out of memory");
+    if (rc != CP_OK) {
         goto done;
     }
     if ((rc = open_sumo(&s, d)) != CP_OK || (rc = insert_fleet(&s, d)) != CP_OK) {
@@ -468,6 +583,7 @@ int cp_sim_run(const cp_config *cfg, const cp_sim_opts *o, cp_run_result *r, cp_
             r->insertion_refused++;
         }
     }
+    rc = report(&s, d);
 done:
     r->vehicles = s.nv;
     for (int i = 0; i < s.nv; i++) {

@@ -10,6 +10,7 @@
 #ifndef CP_SIM_H
 #define CP_SIM_H
 
+#include <jansson.h>
 #include <stdio.h>
 
 #include "config.h"
@@ -29,6 +30,7 @@ typedef struct cp_run_result {
     double wall_time_s;
     double speed_tracking_max_error_mps; /* max |v_SUMO - v_powertrain| over automated */
     double mode_share[3];                /* share of automated-vehicle time in ACC/CACC/CACCu */
+    json_t *details; /* "svis" and "metrics" objects for summary.json; the caller owns it */
 } cp_run_result;
 
 typedef struct cp_sim_opts {

@@ -66,6 +66,18 @@ static void test_fleet_counts_and_shuffle(void **state) {
     assert_int_equal(c, 1);
 }
 
+static void test_fleet_pattern(void **state) {
+    (void)state;
+    cp_kind k[4];
+    assert_int_equal(cp_fleet_from_pattern(k, 4, "ATCA"), CP_OK);
+    assert_int_equal(k[0], CP_KIND_AUTO);
+    assert_int_equal(k[1], CP_KIND_THV);
+    assert_int_equal(k[2], CP_KIND_CHV);
+    assert_int_equal(k[3], CP_KIND_AUTO);
+    assert_int_equal(cp_fleet_from_pattern(k, 4, "ATXA"), CP_EINVAL);
+    assert_int_equal(cp_fleet_from_pattern(k, 4, "ATA"), CP_EINVAL);
+}
+
 static void test_idmap(void **state) {
     (void)state;
     cp_idmap m;
@@ -88,7 +100,7 @@ static void test_idmap(void **state) {
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_profile_interpolates), cmocka_unit_test(test_profile_errors),
-        cmocka_unit_test(test_fleet_counts_and_shuffle), cmocka_unit_test(test_idmap),
+        cmocka_unit_test(test_fleet_counts_and_shuffle), cmocka_unit_test(test_fleet_pattern), cmocka_unit_test(test_idmap),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,0 +1,204 @@
+/* lanechange.c: Algorithm 1 for CAVu-LC (spec 5.2) and the per-tick neighbour finder. */
+#include "lanechange.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+cp_lc_params cp_lc_defaults(void) {
+    cp_lc_params p = {.mobil = cp_mobil_defaults(), .min_interval_s = 3.0, .duration_s = 0.0};
+    return p;
+}
+
+int cp_lc_check(const cp_lc_params *p, cp_diag *d) {
+    int rc = cp_mobil_check(&p->mobil, d);
+    if (rc != CP_OK) {
+        return rc;
+    }
+    if (!(p->min_interval_s >= 0.0 && p->min_interval_s <= 600.0)) {
+        return cp_diag_set(d, CP_EINVAL, NULL, 0, "lc min_interval_s = %g is outside [0, 600]",
+                           p->min_interval_s);
+    }
+    if (!(p->duration_s >= 0.0 && p->duration_s <= 30.0)) {
+        return cp_diag_set(d, CP_EINVAL, NULL, 0, "lc duration_s = %g is outside [0, 30]",
+                           p->duration_s);
+    }
+    return CP_OK;
+}
+
+void cp_lc_init(cp_lc_state *st) {
+    st->last_change_s = -INFINITY;
+}
+
+int cp_lc_platoon_size(cp_verdict leader_verdict, const cp_nb_entry *ahead, int n_ahead) {
+    if (n_ahead <= 0 || leader_verdict != CP_VERDICT_CONNECTED) {
+        return 0;
+    }
+    int s = 1;
+    while (s < n_ahead && ahead[s].connected) {
+        s++;
+    }
+    return s;
+}
+
+/* Whether candidate a beats the best so far b: higher score, then larger incentive. Left is
+** examined first, so an exact tie keeps left. */
+static int better(const cp_lc_score *a, const cp_lc_score *b) {
+    if (a->score != b->score) {
+        return a->score > b->score;
+    }
+    return a->mobil.incentive_mps2 > b->mobil.incentive_mps2;
+}
+
+cp_lc_decision cp_lc_decide(const cp_lc_params *p, cp_lc_state *st, const cp_lc_lane lanes[3],
+                            double now_s) {
+    cp_lc_decision out;
+    memset(&out, 0, sizeof out);
+    out.lane = CP_LC_CURRENT;
+    for (int j = 0; j < 3; j++) {
+        out.lanes[j].score = CP_LC_NONE;
+        if (lanes[j].exists) {
+            out.lanes[j].platoon_size = cp_lc_platoon_size(lanes[j].leader_verdict,
+                                                           lanes[j].ahead, lanes[j].n_ahead);
+        }
+    }
+    /* con_0: only a leader classified CONNECTED counts as 1 (spec 5.2 item 2). */
+    const cp_lc_lane *cur = &lanes[CP_LC_CURRENT];
+    int con0 = cur->n_ahead > 0 && cur->leader_verdict == CP_VERDICT_CONNECTED;
+
+    int best = CP_LC_CURRENT;
+    for (int j = CP_LC_LEFT; j <= CP_LC_RIGHT; j++) {
+        const cp_lc_lane *l = &lanes[j];
+        cp_lc_score *sc = &out.lanes[j];
+        if (!l->exists) {
+            continue;
+        }
+        sc->mobil = cp_mobil_decide(&p->mobil, &l->mobil);
+        int conj = l->n_ahead > 0 && l->leader_verdict == CP_VERDICT_CONNECTED;
+        sc->eligible = !con0 && conj;
+        if (sc->eligible && sc->mobil.change) {
+            sc->score = sc->platoon_size;
+        }
+        if (sc->score != CP_LC_NONE && (best == CP_LC_CURRENT || better(sc, &out.lanes[best]))) {
+            best = j;
+        }
+    }
+    if (best != CP_LC_CURRENT) {
+        /* A manoeuvre in progress also blocks a new decision. */
+        double wait_s = p->min_interval_s > p->duration_s ? p->min_interval_s : p->duration_s;
+        if (now_s - st->last_change_s < wait_s) {
+            out.held = 1;
+        } else {
+            out.lane = best;
+            st->last_change_s = now_s;
+        }
+    }
+    return out;
+}
+
+static int entry_cmp(const void *pa, const void *pb) {
+    const cp_nb_entry *a = pa, *b = pb;
+    if (a->lane != b->lane) {
+        return a->lane < b->lane ? -1 : 1;
+    }
+    if (a->pos_m != b->pos_m) {
+        return a->pos_m < b->pos_m ? -1 : 1;
+    }
+    return (a->id > b->id) - (a->id < b->id);
+}
+
+void cp_nb_sort(cp_nb_entry *e, size_t n) {
+    qsort(e, n, sizeof *e, entry_cmp);
+}
+
+/* First index whose (lane, pos) is after (lane, pos_m): lane greater, or the same lane and
+** pos strictly greater. */
+static size_t upper_bound(const cp_nb_entry *e, size_t n, int lane, double pos_m) {
+    size_t lo = 0, hi = n;
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        int after = e[mid].lane > lane || (e[mid].lane == lane && e[mid].pos_m > pos_m);
+        if (after) {
+            hi = mid;
+        } else {
+            lo = mid + 1;
+        }
+    }
+    return lo;
+}
+
+/* First index of a lane greater than `lane`. */
+static size_t lane_end(const cp_nb_entry *e, size_t n, int lane) {
+    size_t lo = 0, hi = n;
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (e[mid].lane > lane) {
+            hi = mid;
+        } else {
+            lo = mid + 1;
+        }
+    }
+    return lo;
+}
+
+cp_nb_hit cp_nb_find(const cp_nb_entry *e, size_t n, int lane, double pos_m, int self) {
+    cp_nb_hit h = {.leader = -1, .follower = -1, .n_ahead = 0};
+    size_t i = upper_bound(e, n, lane, pos_m);
+    /* self sits at or behind pos_m, so it is never at i or beyond. */
+    if (i < n && e[i].lane == lane) {
+        h.leader = (int)i;
+        h.n_ahead = (int)(lane_end(e, n, lane) - i);
+    }
+    size_t j = i;
+    if (j > 0 && (int)(j - 1) == self) {
+        j--;
+    }
+    if (j > 0 && e[j - 1].lane == lane) {
+        h.follower = (int)(j - 1);
+    }
+    return h;
+}
+
+static cp_mobil_vehicle as_vehicle(const cp_nb_entry *e, int idx) {
+    cp_mobil_vehicle v = {0};
+    if (idx >= 0) {
+        v.exists = 1;
+        v.pos_m = e[idx].pos_m;
+        v.v_mps = e[idx].v_mps;
+        v.length_m = e[idx].length_m;
+        v.automated = e[idx].automated;
+    }
+    return v;
+}
+
+void cp_nb_mobil_scene(cp_mobil_scene *out, const cp_nb_entry *e, size_t n, int self,
+                       int target_lane) {
+    const cp_nb_entry *me = &e[self];
+    cp_nb_hit own = cp_nb_find(e, n, me->lane, me->pos_m, self);
+    cp_nb_hit tgt = cp_nb_find(e, n, target_lane, me->pos_m, -1);
+    out->ego = as_vehicle(e, self);
+    out->lead = as_vehicle(e, own.leader);
+    out->old_follow = as_vehicle(e, own.follower);
+    out->new_lead = as_vehicle(e, tgt.leader);
+    out->new_follow = as_vehicle(e, tgt.follower);
+}
+
+void cp_lc_lane_fill(cp_lc_lane *out, const cp_nb_entry *e, size_t n, int self, int lane,
+                     int lanes, cp_verdict leader_verdict, cp_mobil_cf_fn cf, void *payload) {
+    memset(out, 0, sizeof *out);
+    out->leader_verdict = leader_verdict;
+    if (lane < 0 || lane >= lanes) {
+        return;
+    }
+    out->exists = 1;
+    cp_nb_hit h = cp_nb_find(e, n, lane, e[self].pos_m, lane == e[self].lane ? self : -1);
+    if (h.leader >= 0) {
+        out->ahead = &e[h.leader];
+        out->n_ahead = h.n_ahead;
+    }
+    if (lane != e[self].lane) {
+        cp_mobil_scene sc;
+        cp_nb_mobil_scene(&sc, e, n, self, lane);
+        cp_mobil_fill(&out->mobil, &sc, cf, payload);
+    }
+}

@@ -1,0 +1,133 @@
+/*
+** lanechange.h: the lane-change decision of a CAVu-LC vehicle (spec 5.2, the "unambiguous
+** reading" of the paper's Algorithm 1), and the neighbour finder that feeds it.
+**
+** For lane j in {current, left, right} the platoon size S_j counts the consecutive
+** connected vehicles at the head of the list of vehicles ahead in that lane, nearest first:
+** the first one's connectivity is the ego's SVIS verdict on it, the rest come from
+** broadcast / ground-truth flags. Lane j in {left, right} is a candidate only when
+** con_0 = 0 (the current leader is not classified CONNECTED: UNCONNECTED, not yet
+** classified, or no leader at all; spec 5.2 item 2, "Unclassified counts as 0") and
+** con_j = 1 (the prospective leader in lane j is classified CONNECTED). A candidate scores
+** B_j = S_j when MOBIL (mobil.h) finds the change safe and worth it, else None. The ego
+** moves to the best-scoring lane; ties go to the larger MOBIL incentive, then left over
+** right. At most one change per step, and none within min_interval_s of the last one
+** (a harmless safeguard, spec 5.2 last paragraph).
+**
+** Lanes are SUMO's: index 0 is the rightmost, so "left" is lane + 1 and "right" lane - 1.
+*/
+#ifndef CP_LANECHANGE_H
+#define CP_LANECHANGE_H
+
+#include <stddef.h>
+
+#include "cp_err.h"
+#include "mobil.h"
+#include "modes.h"
+
+/* Lane slots of the decision, Algorithm 1's j. */
+enum { CP_LC_CURRENT = 0, CP_LC_LEFT = 1, CP_LC_RIGHT = 2 };
+
+/* B_j when a lane is not a choice (Algorithm 1's None). */
+#define CP_LC_NONE (-1)
+
+/* The [lc] config section. */
+typedef struct cp_lc_params {
+    cp_mobil_params mobil; /* p, b_safe_mps2, delta_a_th_mps2 (spec 5.1) */
+    double min_interval_s; /* least time between one vehicle's changes [s] [0, 600], 3 */
+    double duration_s;     /* manoeuvre duration [s] [0, 30]: 0 = instant (spec 5.2 item
+                           ** 5); > 0 is passed to SUMO, and no new decision is taken
+                           ** before it has elapsed */
+} cp_lc_params;
+
+/* One vehicle of the per-tick neighbour table. */
+typedef struct cp_nb_entry {
+    int lane;         /* lane index, 0 = rightmost */
+    double pos_m;     /* front-bumper lane position [m] */
+    double v_mps;     /* speed [m/s] */
+    double length_m;  /* length [m] */
+    int connected;    /* broadcasts V2V (CAV or CHV): ground truth [bool] */
+    int automated;    /* automated vehicle (MOBIL estimates use T_h) [bool] */
+    int id;           /* the caller's vehicle index */
+} cp_nb_entry;
+
+/* Where a position falls in one lane of a sorted table. */
+typedef struct cp_nb_hit {
+    int leader;   /* index of the nearest vehicle ahead (pos_m > query), -1 when none */
+    int follower; /* index of the nearest vehicle at or behind the query, -1 when none */
+    int n_ahead;  /* vehicles ahead in the lane: e[leader .. leader + n_ahead - 1], nearest
+                  ** first (0 when leader is -1) */
+} cp_nb_hit;
+
+/* What the decision needs about one lane. */
+typedef struct cp_lc_lane {
+    int exists;                /* 0 when the lane does not exist (always 1 for current) */
+    cp_verdict leader_verdict; /* the ego's SVIS verdict on ahead[0] */
+    const cp_nb_entry *ahead;  /* the vehicles ahead in the lane, nearest first; the
+                               ** connected flags of ahead[1..] are used, ahead[0]'s is not */
+    int n_ahead;               /* length of ahead (0: no leader) */
+    cp_mobil_accels mobil;     /* MOBIL inputs for moving into this lane (left, right) */
+} cp_lc_lane;
+
+/* The decision's view of one lane. */
+typedef struct cp_lc_score {
+    int platoon_size;      /* S_j [-] */
+    int eligible;          /* con_0 = 0 and con_j = 1 (always 0 for the current lane) */
+    cp_mobil_result mobil; /* MOBIL's verdict (left/right lanes that exist; else zeroed) */
+    int score;             /* B_j = S_j, or CP_LC_NONE */
+} cp_lc_score;
+
+typedef struct cp_lc_decision {
+    int lane;                /* CP_LC_CURRENT (stay), CP_LC_LEFT or CP_LC_RIGHT */
+    int held;                /* 1 when a change scored but the minimum interval held it */
+    cp_lc_score lanes[3];    /* indexed by CP_LC_CURRENT, CP_LC_LEFT, CP_LC_RIGHT */
+} cp_lc_decision;
+
+/* One vehicle's memory, owned by the caller. */
+typedef struct cp_lc_state {
+    double last_change_s; /* simulation time of the last change [s], -INFINITY when none */
+} cp_lc_state;
+
+/* spec 5.1 / 5.2 values: p 0.2, b_safe 4, delta_a_th 0.1, 3 s interval, instant change. */
+cp_lc_params cp_lc_defaults(void);
+
+/* Checks ranges. Returns CP_OK, or CP_EINVAL with the reason in d. */
+int cp_lc_check(const cp_lc_params *p, cp_diag *d);
+
+/* A vehicle that has never changed lanes. */
+void cp_lc_init(cp_lc_state *st);
+
+/* S_j: 0 when n_ahead is 0 or leader_verdict is not CONNECTED, else 1 plus the number of
+** consecutive connected vehicles in ahead[1 .. n_ahead - 1]. */
+int cp_lc_platoon_size(cp_verdict leader_verdict, const cp_nb_entry *ahead, int n_ahead);
+
+/* Decides for one CAVu-LC ego at time now_s. lanes[] is indexed by CP_LC_CURRENT,
+** CP_LC_LEFT, CP_LC_RIGHT. When the result's lane is not CP_LC_CURRENT the change is
+** recorded in st (the caller is expected to carry it out this step). */
+cp_lc_decision cp_lc_decide(const cp_lc_params *p, cp_lc_state *st, const cp_lc_lane lanes[3],
+                            double now_s);
+
+/* Sorts a neighbour table by (lane, pos_m, id) ascending. Done once per tick. */
+void cp_nb_sort(cp_nb_entry *e, size_t n);
+
+/* Finds, in lane `lane` of the sorted table e[0..n-1], the nearest vehicle ahead of pos_m
+** and the nearest at or behind it, skipping index self (the ego itself, or -1). Two binary
+** searches: O(log n). */
+cp_nb_hit cp_nb_find(const cp_nb_entry *e, size_t n, int lane, double pos_m, int self);
+
+/* Builds the MOBIL scene of e[self] moving into lane target_lane (target_lane must differ
+** from its own): current leader and follower from its own lane, new leader and follower
+** from the target lane. A target lane with no vehicles (or outside the road) gives
+** no new leader and no new follower: the caller decides whether the lane exists. */
+void cp_nb_mobil_scene(cp_mobil_scene *out, const cp_nb_entry *e, size_t n, int self,
+                       int target_lane);
+
+/* Fills one lane of the decision input for e[self] from the sorted table: lane index
+** `lane` (its own lane for CP_LC_CURRENT), `lanes` lanes on the road (a lane outside
+** [0, lanes) does not exist), leader_verdict the ego's SVIS verdict on that lane's nearest
+** vehicle ahead (found with cp_nb_find), and, for another lane, the MOBIL accelerations
+** through cf and payload (cp_mobil_idm_cf with a cp_mobil_idm for the spec's choice). */
+void cp_lc_lane_fill(cp_lc_lane *out, const cp_nb_entry *e, size_t n, int self, int lane,
+                     int lanes, cp_verdict leader_verdict, cp_mobil_cf_fn cf, void *payload);
+
+#endif

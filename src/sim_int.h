@@ -1,0 +1,96 @@
+/*
+** sim_int.h: the step loop's internal state, shared by sim.c (run lifecycle, the tick, SUMO
+** traffic) and sim_cav.c (what one automated vehicle does in a tick). Not a public header.
+*/
+#ifndef CP_SIM_INT_H
+#define CP_SIM_INT_H
+
+#include <stdio.h>
+
+#include "config.h"
+#include "cp_rng.h"
+#include "fleet.h"
+#include "idmap.h"
+#include "metrics.h"
+#include "modes.h"
+#include "planner.h"
+#include "powertrain.h"
+#include "profile.h"
+#include "sim.h"
+#include "sumo_shim.h"
+#include "svis.h"
+#include "v2v.h"
+
+enum veh_state { VEH_PENDING = 0, VEH_DRIVING = 1, VEH_GONE = 2 };
+
+/* SVIS targets an automated vehicle classifies (index = cp_svis_role). */
+#define SIM_ROLES CP_SVIS_ROLE_COUNT
+
+typedef struct veh {
+    char id[SV_ID_MAX];
+    cp_kind kind;
+    int lane;          /* lane at insertion */
+    int connected;     /* ground truth: broadcasts V2V messages (CHV, CAV types) */
+    double tau_s;      /* humans: own time headway [s]; automated: T_h */
+    double length_m;
+    double depart_s;   /* Simulation.getTime() after the insertion step [s] */
+    int state;         /* enum veh_state */
+    int snap;          /* index in this tick's snapshot, -1 when absent */
+    cp_ctrl ctrl;      /* mode shown in FCD */
+    cp_pt_state pt;
+    cp_rng radar;      /* the ego radar's noise (ACC range and rate, SVIS measurements) */
+    double v_cmd_mps;  /* speed commanded for the end of the current step */
+    int commanded;
+    cp_v2v_channel v2v;        /* connected vehicles: this vehicle's broadcasts */
+    cp_v2v_msg msg_now;        /* the message broadcast this tick (own GPS fix) */
+    int sent_now;
+    cp_planner_state planner;  /* automated vehicles */
+    cp_svis_target svis[SIM_ROLES];
+    cp_verdict shown[SIM_ROLES]; /* verdicts shown in FCD, to write only changes */
+    cp_metrics_vehicle metrics;
+} veh;
+
+typedef struct sim {
+    const cp_config *cfg;
+    const cp_sim_opts *opts;
+    cp_run_result *res;
+    sv_sim *sumo;
+    veh *v;
+    int nv;
+    cp_idmap ids;
+    cp_profile *profiles;
+    sv_vehicle *snap;
+    size_t snap_cap, nsnap;
+    char (*idbuf)[SV_ID_MAX];
+    size_t idbuf_cap;
+    sv_collision *coll;
+    size_t coll_cap;
+    int *conn;          /* connected vehicles present this tick, sorted by x */
+    struct x_key *xkeys; /* scratch for that sort */
+    int nconn;
+    cp_svis_cand *cands; /* scratch for one SVIS step */
+    int cands_cap;
+    cp_svis_params svis;
+    cp_svis_stats svis_stats;
+    double *svis_samples[SIM_ROLES];
+    FILE *svis_events;
+    cp_metrics_params metrics;
+    cp_fuel_params fuel;
+    double mode_time[3];
+    double auto_time;
+} sim;
+
+/* Sets the FCD parameters ctrl/ctrl_id and the colour of v for mode ctrl. */
+int sim_set_ctrl(sim *s, veh *v, cp_ctrl ctrl);
+
+/* Index in s->v of the vehicle the snapshot names `id`, or -1. */
+int sim_index(const sim *s, const char *id);
+
+/* One automated vehicle's tick: targets, SVIS, planner, powertrain, speed command.
+** t_s is Simulation.getTime() (see sim.c tick()). */
+int sim_cav_tick(sim *s, veh *v, double t_s);
+
+/* Sets up the automated vehicle v at departure (powertrain, planner, SVIS targets). */
+void sim_cav_depart(sim *s, veh *v, double v0_mps);
+
+#endif
