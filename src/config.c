@@ -60,6 +60,8 @@ static const key_def schema[] = {
      "folder of lane<i>.csv speed profiles (t_s,v_mps) of the lane leaders [path]"},
     DBL("scenario", "start_pos_m", scenario.start_pos_m, 20, 0, 1e6, 0,
         "lane position of the rearmost vehicle at t = 0 [m] [0, 1e6]"),
+    {"scenario", "leader_connected", K_BOOL, OFF(scenario.leader_connected), 0, 0, 1, 0,
+     NULL, NULL, "lane leaders broadcast V2V messages like a CHV [bool]"},
 
     INT("traffic", "vehicles", traffic.vehicles, 100, 0, 100000,
         "vehicles behind the lane leaders [-] [0, 100000]"),

@@ -47,6 +47,7 @@ typedef struct cp_scenario_cfg {
     int lanes;                               /* lanes used, indices 0..lanes-1 [-] [1, 16] */
     char leader_profile_dir[CP_CFG_STR_MAX]; /* folder with lane<i>.csv (t_s,v_mps) [path] */
     double start_pos_m;                      /* lane position of the last vehicle [m] */
+    int leader_connected;                    /* lane leaders broadcast V2V [bool] */
 } cp_scenario_cfg;
 
 typedef struct cp_traffic_cfg {

@@ -119,6 +119,7 @@ static int build_fleet(sim *s, cp_diag *d) {
                                             : CP_CTRL_HUMAN;
         cp_rng_seed(&v->radar, c->traffic.seed, cp_rng_stream(CP_RNG_RADAR, (uint64_t)i));
         v->connected = v->kind == CP_KIND_CHV ||
+                       (v->kind == CP_KIND_LEAD && c->scenario.leader_connected) ||
                        (v->kind == CP_KIND_AUTO && c->cav.functionality != CP_FUNC_AV);
         if (v->connected) {
             cp_v2v_channel_init(&v->v2v, &c->v2v, i, c->traffic.seed, c->run.step_s);
@@ -216,6 +217,31 @@ static int on_departed(sim *s, veh *v, double t_s, cp_diag *d) {
     return rc == CP_OK ? CP_OK : sumo_fail(s, rc, "cannot configure a departed vehicle", d);
 }
 
+/* Remembers each colliding pair once (SUMO reports an overlap on every step it lasts, with
+** collision.action warn): the first time, lane, position and speeds. At most 1000 pairs. */
+static void record_collision(sim *s, const sv_collision *c, double t_s) {
+    size_t n = json_array_size(s->collisions);
+    for (size_t i = 0; i < n; i++) {
+        json_t *e = json_array_get(s->collisions, i);
+        if (strcmp(json_string_value(json_object_get(e, "collider")), c->collider) == 0 &&
+            strcmp(json_string_value(json_object_get(e, "victim")), c->victim) == 0) {
+            return;
+        }
+    }
+    if (n >= 1000) {
+        return;
+    }
+    json_t *e = json_object();
+    json_object_set_new(e, "t_s", json_real(t_s - s->cfg->run.step_s));
+    json_object_set_new(e, "collider", json_string(c->collider));
+    json_object_set_new(e, "victim", json_string(c->victim));
+    json_object_set_new(e, "lane", json_string(c->lane));
+    json_object_set_new(e, "pos_m", json_real(c->pos_m));
+    json_object_set_new(e, "collider_speed_mps", json_real(c->collider_v_mps));
+    json_object_set_new(e, "victim_speed_mps", json_real(c->victim_v_mps));
+    json_array_append_new(s->collisions, e);
+}
+
 /* Reads departures, arrivals and collisions after a step. */
 static int after_step(sim *s, double t_s, cp_diag *d) {
     size_t n = 0;
@@ -244,6 +270,9 @@ static int after_step(sim *s, double t_s, cp_diag *d) {
         return sumo_fail(s, rc, "collision list", d);
     }
     s->res->collisions += (int)n;
+    for (size_t i = 0; i < n && i < s->coll_cap; i++) {
+        record_collision(s, &s->coll[i], t_s);
+    }
     return CP_OK;
 }
 
@@ -286,13 +315,13 @@ static int broadcast(sim *s, double t_state_s, cp_diag *d) {
     return CP_OK;
 }
 
-/* Spec 10 step 6: the metrics of every vehicle present (lane leaders excluded), from the
+/* Spec 10 step 6: the metrics of every vehicle present, from the
 ** snapshot's true states. The acceleration is SUMO's over the step that led to this state. */
 static void record_metrics(sim *s, double t_state_s) {
     for (int i = 0; i < s->nv; i++) {
         veh *v = &s->v[i];
-        if (v->kind == CP_KIND_LEAD || v->state != VEH_DRIVING || v->snap < 0) {
-            continue;
+        if (v->state != VEH_DRIVING || v->snap < 0) {
+            continue; /* lane leaders are recorded too; the aggregates leave them out */
         }
         const sv_vehicle *sn = &s->snap[v->snap];
         cp_metrics_sample m = {.t_s = t_state_s, .v_mps = sn->v_mps, .a_mps2 = sn->a_mps2,
@@ -416,6 +445,7 @@ static void sim_free(sim *s) {
     free(s->conn);
     free(s->xkeys);
     free(s->cands);
+    json_decref(s->collisions);
     cp_idmap_free(&s->ids);
 }
 
@@ -457,6 +487,10 @@ static int setup(sim *s, cp_diag *d) {
     if (s->svis_events == NULL || cp_svis_event_csv_header(s->svis_events) != CP_OK) {
         return cp_diag_set(d, CP_EIO, path, 0, "cannot write");
     }
+    s->collisions = json_array();
+    if (s->collisions == NULL) {
+        return cp_diag_set(d, CP_ENOMEM, NULL, 0, "out of memory");
+    }
     s->metrics = cp_metrics_defaults();
     s->fuel = cp_fuel_defaults();
     return CP_OK;
@@ -471,6 +505,43 @@ static json_t *summary_of(cp_svis_samples *smp) {
                         isnan(sum.median_s) ? json_null() : json_real(sum.median_s));
     json_object_set_new(j, "p90_s", isnan(sum.p90_s) ? json_null() : json_real(sum.p90_s));
     return j;
+}
+
+/* For a prescribed string (traffic.pattern) on one lane: per follower, front to back, the
+** maximum unsafe spacing error and the speed amplification, the follower's speed dip
+** (initial speed minus minimum speed) over the lane leader's. */
+static json_t *string_report(const sim *s) {
+    json_t *arr = json_array();
+    int lanes = s->cfg->scenario.lanes;
+    for (int l = 0; l < lanes; l++) {
+        const veh *lead = &s->v[l];
+        cp_metrics_values lv;
+        cp_metrics_vehicle_values(&lead->metrics, &lv);
+        double v0 = cp_profile_speed(&s->profiles[l], 0.0);
+        double lead_dip = v0 - lv.min_speed_mps;
+        int pos = 0;
+        for (int i = lanes + l; i < s->nv; i += lanes) {
+            const veh *v = &s->v[i];
+            cp_metrics_values mv;
+            cp_metrics_vehicle_values(&v->metrics, &mv);
+            json_t *o = json_object();
+            json_object_set_new(o, "id", json_string(v->id));
+            json_object_set_new(o, "lane", json_integer(l));
+            json_object_set_new(o, "position", json_integer(++pos));
+            json_object_set_new(o, "kind", json_string(cp_metrics_kind_name(v->kind)));
+            json_object_set_new(o, "platooning_utilization",
+                                json_real(v->kind == CP_KIND_AUTO
+                                              ? mv.platooning_utilization : 0.0));
+            json_object_set_new(o, "max_unsafe_spacing_error_m",
+                                json_real(mv.max_unsafe_spacing_error_m));
+            json_object_set_new(o, "min_speed_mps", json_real(mv.min_speed_mps));
+            json_object_set_new(o, "speed_amplification",
+                                lead_dip > 0 ? json_real((v0 - mv.min_speed_mps) / lead_dip)
+                                             : json_null());
+            json_array_append_new(arr, o);
+        }
+    }
+    return arr;
 }
 
 /* The run's "svis" and "metrics" objects, and the per-vehicle CSV. */
@@ -500,6 +571,8 @@ static int report(sim *s, cp_diag *d) {
     json_object_set_new(sv, "unusable", json_integer(unusable));
     json_object_set_new(sv, "unusability_rate", json_real(ur));
     json_object_set_new(j, "svis", sv);
+    json_object_set_new(j, "collision_pairs", json_integer((json_int_t)json_array_size(s->collisions)));
+    json_object_set_new(j, "collision_events", json_incref(s->collisions));
 
     cp_metrics_vehicle *mv = malloc((size_t)s->nv * sizeof *mv);
     const char **ids_v = malloc((size_t)s->nv * sizeof *ids_v);
@@ -516,6 +589,9 @@ static int report(sim *s, cp_diag *d) {
     cp_metrics_summary ms;
     cp_metrics_aggregate(&ms, mv, s->nv);
     int rc = cp_metrics_to_json(&ms, &s->metrics, j);
+    if (rc == CP_OK && strcmp(s->cfg->traffic.pattern, "random") != 0) {
+        json_object_set_new(j, "string", string_report(s));
+    }
     char path[CP_CFG_STR_MAX + 64];
     snprintf(path, sizeof path, "%s/vehicles.csv", s->opts->out_dir);
     FILE *f = rc == CP_OK ? fopen(path, "w") : NULL;

@@ -76,6 +76,7 @@ typedef struct sim {
     FILE *svis_events;
     cp_metrics_params metrics;
     cp_fuel_params fuel;
+    json_t *collisions; /* unique (collider, victim) pairs: first time, lane, position */
     double mode_time[3];
     double auto_time;
 } sim;
