@@ -296,8 +296,9 @@ int cp_cmd_svis_mc(int argc, char **argv) {
         ident += conn.identified[r] + unconn.identified[r];
         mis += conn.misidentified[r] + unconn.misidentified[r];
     }
-    double er_conn, ur;
-    cp_svis_stats_rates(&conn, -1, &er_conn, &ur);
+    /* Ur over (a) and (b); the Er reported counts the verdicts of (c) too (above) */
+    double er_ab, ur;
+    cp_svis_stats_rates(&conn, -1, &er_ab, &ur);
 
     json_t *j = json_object();
     json_object_set_new(j, "front", role_json(&conn.time[CP_SVIS_ROLE_FRONT],

@@ -17,6 +17,13 @@
 ** tests, the target is UNCONNECTED (spec 3.3 pseudo-code). The second predecessor is tested
 ** at a reduced rate (every second_rate_div-th step, spec 3.3: "about twice as long").
 **
+** Readings where spec 3.3 is silent (MODELS.md 3.6.5): ties at n go to the lowest sender
+** index; a sender missing from a step (out of range, lost message) keeps its failures but
+** restarts its streak; "all candidates eliminated" counts every remembered sender, and with
+** no live candidate the target is UNCONNECTED after k tests. The identification time counts
+** the measurement steps consumed, t_verdict - t_start + dt (34 steps -> 3.4 s), which is
+** what the spec's expected 4.5 s and 9.0 s count.
+**
 ** Memory: one caller-owned cp_svis_target per (ego, role), fixed capacity, nothing is
 ** allocated in the step; the cost of a step is linear in the number of candidates. Nothing
 ** here prints or reads a clock; noise comes from a caller's cp_rng.
@@ -180,7 +187,9 @@ typedef struct cp_svis_summary {
 cp_svis_cfg cp_svis_cfg_defaults(void);
 
 /* Fills p from the configuration and the sensor errors: gps_sd_m per axis per fix (spec 3.1:
-** 1 m), radar_pos_sd_m per axis (0.1 m) and radar_rate_sd_mps (0.1 m/s). The thresholds are
+** 1 m; [v2v] gps_sd_m), radar_pos_sd_m per axis (0.1 m; [sensors] radar_range_sd_m serves
+** for both the longitudinal and the lateral axis) and radar_rate_sd_mps (0.1 m/s; [sensors]
+** radar_rate_sd_mps). The thresholds are
 ** gsl_cdf_chisq_Qinv(alpha1, 2) and gsl_cdf_chisq_Qinv(alpha2, 1). Returns CP_OK, or
 ** CP_EINVAL with the reason in d when a value is out of range (alphas in (0, 1), n, k and
 ** div >= 1, sds >= 0, delta_x and delta_v > 0). */
