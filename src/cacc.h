@@ -1,13 +1,13 @@
 /*
 ** cacc.h: CACC with the "zero-error" feed-forward filter (spec 1.3, paper Eq. CACCd-U).
 **
-**   u = k_p e + k_d de/dt + f,   f = F(s) a_pred,   F(s) = (tau s + 1) / (T_h s + 1)
-**                                                       = tau/T_h + (1 - tau/T_h)/(T_h s + 1)
+**   u = k_p e + k_d de/dt + f,   f = F(s) a_pred,
+**   F(s) = (tau s + 1) / (T_h s + 1) = tau/T_h + (1 - tau/T_h) / (T_h s + 1)
 **
-** a_pred is the immediate predecessor's actual acceleration received by V2V (v2v.h), tau the
-** powertrain time constant (powertrain.h) and T_h the ACC headway (acc.h); the filter needs
-** no parameters of its own, so there is no [cacc] config section. Discretisation: variant (a)
-** of spec 1.3, the exact zero-order hold of the low-pass part,
+** a_pred is the immediate predecessor's actual acceleration received by V2V (v2v.h), tau
+** the powertrain time constant (powertrain.h) and T_h the ACC headway (acc.h); the filter
+** needs no parameters of its own, so there is no [cacc] config section. Discretisation:
+** variant (a) of spec 1.3, the exact zero-order hold of the low-pass part,
 **
 **   y[k+1] = psi y[k] + (1 - psi) a_pred[k],   psi = exp(-dt/T_h)  (0.920044 at dt = 0.1 s)
 **   f[k]   = (tau/T_h) a_pred[k] + (1 - tau/T_h) y[k],

@@ -13,10 +13,12 @@
 ** Discretisation, as a cascade (spec 2.2):
 **  1. Gamma by Tustin, s = (2/dt)(z - 1)/(z + 1); the biquad coefficients are computed here
 **     from alpha, beta, kappa and dt (at dt = 0.1 s they are spec 2.2's numbers:
-**     b = 0.0270270, 0.0062490, -0.0207780; a1 = -1.8684581, a2 = 0.8809561), direct form I:
+**     b = 0.0270270, 0.0062490, -0.0207780; a1 = -1.8684581, a2 = 0.8809561), in direct
+**     form I:
 **     ahat[k] = b0 x[k] + b1 x[k-1] + b2 x[k-2] - a1 ahat[k-1] - a2 ahat[k-2].
-**  2. F(s) by the same exact-ZOH variant (a) as CACC (cacc.h), not Tustin: chosen so that the
-**     two cooperative planners share one F implementation and CACCu with Gamma = 1 is CACC.
+**  2. F(s) by the same exact-ZOH variant (a) as CACC (cacc.h), not Tustin: chosen so that
+**     the two cooperative planners share one F implementation and CACCu with Gamma = 1 is
+**     CACC.
 ** The cruise law caps the command as in ACC and CACC: u = min(feedback + f', cruise).
 */
 #ifndef CP_CACCU_H
@@ -29,8 +31,8 @@
 
 typedef struct cp_caccu_params {
     double alpha_per_s; /* OVM headway gain alpha [1/s] (0, 10], paper Table II: 0.76 */
-    double beta_per_s;  /* OVM relative-speed gain beta [1/s] [0, 10], paper Table II: 0.51 */
-    double t_ovm_s;     /* OVM time headway T_ovm = 1/kappa [s] (0, 10], paper Table II: 0.57 */
+    double beta_per_s;  /* OVM relative-speed gain beta [1/s] [0, 10], Table II: 0.51 */
+    double t_ovm_s;     /* OVM time headway T_ovm = 1/kappa [s] (0, 10], Table II: 0.57 */
 } cp_caccu_params;
 
 /* Tustin biquad of Gamma, normalised so that a0 = 1. */
@@ -68,7 +70,7 @@ void cp_caccu_init(cp_caccu_state *st, const cp_caccu_params *p, const cp_acc_pa
 void cp_caccu_enter(cp_caccu_state *st, double a_pred2_mps2);
 
 /* One tick of the estimator alone: returns ahat[k] [m/s^2], the estimated acceleration of
-** the immediate predecessor, and shifts the estimator memory. Does not touch the F stage. */
+** the immediate predecessor, and shifts the estimator memory (not the F stage's). */
 double cp_caccu_estimate_step(cp_caccu_state *st, double a_pred2_mps2);
 
 /* One tick of the cascade: returns f'[k] = F(Gamma(a_pred2))[k] [m/s^2] and advances

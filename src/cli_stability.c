@@ -74,7 +74,7 @@ static int write_csv(const char *path, const cp_stab_params *p) {
     if (f == NULL) {
         return -1;
     }
-    static double w[N_FREQ], g[CP_STAB_CASE_COUNT][N_FREQ];
+    double w[N_FREQ], g[CP_STAB_CASE_COUNT][N_FREQ]; /* 96 kB on the stack */
     for (int c = 0; c < CP_STAB_CASE_COUNT; c++) {
         cp_stab_peak peak;
         cp_stab_sweep(p, (cp_stab_case)c, W_LO_RAD_S, W_HI_RAD_S, N_FREQ, w, g[c], &peak);
@@ -174,7 +174,8 @@ int cp_cmd_stability(int argc, char **argv) {
         json_object_set_new(o, "max_unsafe_spacing_error_m", json_real(sim.max_unsafe_m));
         json_object_set_new(root, cp_stab_case_names[c], o);
     }
-    char *text = json_dumps(root, JSON_INDENT(2) | JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(9));
+    char *text =
+        json_dumps(root, JSON_INDENT(2) | JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(9));
     json_decref(root);
     if (text == NULL) {
         fprintf(stderr, "cavplatoon: out of memory\n");

@@ -7,7 +7,8 @@
 **
 ** Writes DIR/lane<i>.csv (t_s,v_mps at 0.1 s, like profiles/synthetic) and DIR/segments.csv
 ** (lane,index,kind,vehicle_id,t0_s,t1_s,src_t0_s), and prints one JSON object on stdout
-** with each lane's NGSIM lane, its usable vehicles and its share of real NGSIM time.
+** with each lane's NGSIM lane, its usable vehicles, its pieces, how often a piece's end was
+** pulled back and a window widened (stitch.h), and its share of real NGSIM time.
 ** --config takes the [ngsim] section (and run.duration_s) of a configuration file; the
 ** flags override it.
 */
@@ -24,8 +25,9 @@
 #include "ngsim.h"
 #include "stitch.h"
 
-static const char *const USAGE = "usage: cavplatoon stitch --seed S [--lanes 5] "
-                                 "[--duration-s 1200] [--data FILE] [--config FILE] --out DIR";
+static const char *const USAGE =
+    "usage: cavplatoon stitch --seed S [--lanes 5] [--duration-s 1200] [--data FILE] "
+    "[--config FILE] --out DIR";
 
 static int usage_error(const char *why) {
     fprintf(stderr, "cavplatoon: stitch: %s\n%s\n", why, USAGE);
@@ -201,7 +203,8 @@ int cp_cmd_stitch(int argc, char **argv) {
         json_object_set_new(j, "duration_s", json_real(p.duration_s));
         json_object_set_new(j, "data", json_string(data_path));
         json_t *nl = json_array(), *nv = json_array(), *sh = json_array(),
-               *ns = json_array();
+               *ns = json_array(), *nw = json_array(),
+               *np = json_array();
         for (int i = 0; i < lanes; i++) {
             int lane = CP_STITCH_NGSIM_LANE_OF[i];
             json_array_append_new(nl, json_integer(lane));
@@ -209,10 +212,14 @@ int cp_cmd_stitch(int argc, char **argv) {
                 nv, json_integer((json_int_t)cp_ngsim_lane_vehicles(&data, lane, NULL, 0)));
             json_array_append_new(sh, json_real(res[i].ngsim_share));
             json_array_append_new(ns, json_integer((json_int_t)res[i].n_segments));
+            json_array_append_new(nw, json_integer((json_int_t)res[i].n_widened));
+            json_array_append_new(np, json_integer((json_int_t)res[i].n_pulled_back));
         }
         json_object_set_new(j, "ngsim_lane", nl);
         json_object_set_new(j, "usable_vehicles", nv);
         json_object_set_new(j, "segments", ns);
+        json_object_set_new(j, "widened_junctions", nw);
+        json_object_set_new(j, "pull_backs", np);
         json_object_set_new(j, "ngsim_share", sh);
         char *text = json_dumps(j, JSON_INDENT(2) | JSON_REAL_PRECISION(6));
         if (text != NULL) {

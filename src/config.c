@@ -73,7 +73,7 @@ static const key_def schema[] = {
      "run seed: composition, noise streams, SUMO --seed [-] [0, 2^64)"},
     {"traffic", "pattern", K_STRING, OFF(traffic.pattern), 0, 0, 0, 0, "random", NULL,
      "'random' (shares drawn with the seed) or the kinds front to back, slot i in lane "
-     "i mod lanes: A automated, C CHV, T THV, e.g. ATATATAT [-]"},
+     "i mod lanes: A automated, C CHV, T THV, . empty, e.g. ATATATAT [-]"},
 
     {"cav", "functionality", K_ENUM, OFF(cav.functionality), CP_FUNC_AV, 0, 0, 0, NULL,
      cp_functionality_names, "AV | CAV | CAVu | CAVu-LC (spec 4)"},
@@ -478,9 +478,9 @@ int cp_config_validate(const cp_config *c, cp_diag *d) {
     }
     if (strcmp(c->traffic.pattern, "random") != 0) {
         for (const char *q = c->traffic.pattern; *q != '\0'; q++) {
-            if (*q != 'A' && *q != 'C' && *q != 'T') {
+            if (*q != 'A' && *q != 'C' && *q != 'T' && *q != '.') {
                 return cp_diag_set(d, CP_EINVAL, NULL, 0, "traffic.pattern = '%s': '%c' is "
-                                   "not A, C or T", c->traffic.pattern, *q);
+                                   "not A, C, T or .", c->traffic.pattern, *q);
             }
         }
         if ((int)strlen(c->traffic.pattern) != c->traffic.vehicles) {

@@ -60,6 +60,9 @@ int cp_fleet_from_pattern(cp_kind *kinds, int n, const char *pattern) {
         case 'T':
             kinds[i] = CP_KIND_THV;
             break;
+        case '.':
+            kinds[i] = CP_KIND_NONE;
+            break;
         default:
             return CP_EINVAL;
         }

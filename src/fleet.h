@@ -20,7 +20,8 @@ typedef enum cp_kind {
     CP_KIND_THV = 0,
     CP_KIND_CHV = 1,
     CP_KIND_AUTO = 2, /* automated, of the run's functionality */
-    CP_KIND_LEAD = 3  /* lane leader on a prescribed profile */
+    CP_KIND_LEAD = 3, /* lane leader on a prescribed profile */
+    CP_KIND_NONE = 4  /* an empty slot of a pattern ('.'): space, no vehicle */
 } cp_kind;
 
 /* Number of automated and CHV vehicles for the shares (rounded half up). */
@@ -30,8 +31,8 @@ void cp_fleet_counts(int n, double cav_share, double chv_share, int *n_auto, int
 ** of `seed`. Returns CP_EINVAL if the shares do not fit. */
 int cp_fleet_draw(cp_kind *kinds, int n, double cav_share, double chv_share, uint64_t seed);
 
-/* Fills kinds[0..n-1] from a pattern of 'A' (automated), 'C' (CHV) and 'T' (THV) of
-** length n. Returns CP_EINVAL for another letter or length. */
+/* Fills kinds[0..n-1] from a pattern of 'A' (automated), 'C' (CHV), 'T' (THV) and '.'
+** (an empty slot) of length n. Returns CP_EINVAL for another letter or length. */
 int cp_fleet_from_pattern(cp_kind *kinds, int n, const char *pattern);
 
 /* Fisher-Yates shuffle of ints with r. */

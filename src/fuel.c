@@ -57,7 +57,7 @@ int cp_fuel_check(const cp_fuel_params *p, cp_diag *d) {
     return CP_OK;
 }
 
-/* The model is written in km/h; 25.92 = 2 * 3.6^2 turns rho/2 v^2 with v in km/h into N. */
+/* The model is written in km/h: 25.92 = 2 * 3.6^2 turns rho/2 v^2 (v in km/h) into N. */
 #define CP_FUEL_AERO_KMH2 25.92
 /* C_r is tabulated per 1000 (rolling force per unit weight, times 1000). */
 #define CP_FUEL_CR_SCALE 1000.0
@@ -66,9 +66,11 @@ int cp_fuel_check(const cp_fuel_params *p, cp_diag *d) {
 
 static double resistance_kmh(const cp_fuel_params *p, double v_kmh) {
     double weight_n = p->g_mps2 * p->mass_kg;
-    double aero = p->rho_kg_per_m3 / CP_FUEL_AERO_KMH2 * p->cd * p->ch * p->af_m2 * v_kmh *
-                  v_kmh;
-    double rolling = weight_n * p->cr / CP_FUEL_CR_SCALE * (p->c1_h_per_km * v_kmh + p->c2);
+    double aero_n_per_kmh2 =
+        p->rho_kg_per_m3 / CP_FUEL_AERO_KMH2 * p->cd * p->ch * p->af_m2;
+    double aero = aero_n_per_kmh2 * v_kmh * v_kmh;
+    double rolling =
+        weight_n * p->cr / CP_FUEL_CR_SCALE * (p->c1_h_per_km * v_kmh + p->c2);
     return aero + rolling + weight_n * p->grade;
 }
 

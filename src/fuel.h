@@ -2,8 +2,9 @@
 ** fuel.h: instantaneous fuel rate of a light-duty car, VT-CPFM-1 (spec 7).
 **
 ** Rakha, Ahn, Moran, Saerens & Van den Bulck (2011), "Virginia Tech Comprehensive
-** Power-Based Fuel Consumption Model: model development and testing", TR-D 16(7), Eqs. 1-4;
-** light-duty parameter set of Kamalanathsharma (2014), as tabulated in MODELS.md 7:
+** Power-Based Fuel Consumption Model: model development and testing", TR-D 16(7),
+** Eqs. 1-4; light-duty parameter set of Kamalanathsharma (2014), as tabulated in
+** MODELS.md 7:
 **
 **   R  = rho/25.92 C_D C_h A_f v^2 + g m C_r/1000 (c_1 v + c_2) + g m G          [N]
 **   P  = (R + (1 + lambda) m a) / (3600 eta_d) v                                 [kW]
@@ -22,7 +23,7 @@
 typedef struct cp_fuel_params {
     double mass_kg;          /* vehicle mass m [kg] (0, 1e5], spec 7: 1453 */
     double cd;               /* drag coefficient C_D [-] (0, 2], spec 7: 0.30 */
-    double ch;               /* altitude correction C_h = 1 - 0.085 H [-] (0, 1], spec 7: 1 */
+    double ch;               /* altitude factor 1 - 0.085 H [-] (0, 1], spec 7: 1 */
     double af_m2;            /* frontal area A_f [m^2] (0, 20], spec 7: 2.32 */
     double eta_d;            /* driveline efficiency eta_d [-] (0, 1], spec 7: 0.92 */
     double cr;               /* rolling coefficient C_r [-] [0, 10], spec 7: 1.75 */
@@ -40,8 +41,8 @@ typedef struct cp_fuel_params {
 /* The light-duty parameter set of MODELS.md 7. */
 cp_fuel_params cp_fuel_defaults(void);
 
-/* Checks every field against the range in its comment. Returns CP_OK or CP_EINVAL with the
-** offending field named in d. */
+/* Checks every field against the range in its comment. Returns CP_OK or CP_EINVAL with
+** the offending field named in d. */
 int cp_fuel_check(const cp_fuel_params *p, cp_diag *d);
 
 /* Resistance force R [N] at speed v_mps [m/s] (v >= 0; R(0) is the grade term alone, the
@@ -52,8 +53,9 @@ double cp_fuel_resistance_n(const cp_fuel_params *p, double v_mps);
 ** while braking or coasting hard. */
 double cp_fuel_power_kw(const cp_fuel_params *p, double v_mps, double a_mps2);
 
-/* Fuel rate FC [L/s] at speed v_mps and acceleration a_mps2: the quadratic in P for P >= 0,
-** the idle rate alpha_0 for P < 0. Never negative for parameters that pass cp_fuel_check. */
+/* Fuel rate FC [L/s] at speed v_mps and acceleration a_mps2: the quadratic in P for
+** P >= 0, the idle rate alpha_0 for P < 0. Never negative for parameters that pass
+** cp_fuel_check. */
 double cp_fuel_rate_l_per_s(const cp_fuel_params *p, double v_mps, double a_mps2);
 
 #endif

@@ -19,7 +19,9 @@
 **     TTC = s / (v - v_lead) when v > v_lead, is below ttc_s, the driver is in "emergency
 **     mode" and applies -b_e at once (reading A, spec 6.2) or, as an option, the undelayed
 **     command of this step floored at -b_e (reading B). The FIFO keeps running in both
-**     modes.
+**     modes. Reading B's "current states" are read here as this step's perceived
+**     states (the driver still misjudges, only without delay); spec 6.2 does not say
+**     whether they are true or perceived.
 ** Humans are point masses: the returned acceleration acts over this step directly (no
 ** powertrain lag); cp_human_next_speed() integrates it ballistically with v >= 0 (spec 0).
 */
@@ -60,7 +62,7 @@ typedef struct cp_human_params {
     double ttc_s;         /* emergency TTC threshold [s] [0, 20], Table III: 3.6 */
     double b_e_mps2;      /* emergency deceleration b_e [m/s^2] (0, 20], Table III: 8 */
     double v_s;           /* gap estimation error scale V_s [-] [0, 1], Table III: 0.05 */
-    double sigma_r_per_s; /* relative-speed error scale sigma_r [1/s] [0, 1], Table III: 0.01 */
+    double sigma_r_per_s; /* relative-speed error sigma_r [1/s] [0, 1], Table III: 0.01 */
     double tau_p_s;       /* error persistence time tau_p [s] (0, 1000], Table III: 20 */
     int emergency;        /* cp_human_emergency, default CP_HUMAN_EMERGENCY_BRAKE */
 } cp_human_params;
@@ -121,8 +123,9 @@ double cp_human_ttc(double gap_m, double v_mps, double v_lead_mps);
 
 /* One step of dt_s (the step given to cp_human_init, which sized the FIFO) of one driver
 ** at own speed v_mps >= 0, in the order given at the top of this file. Two normal deviates
-** are drawn from rng every step, whatever the situation, so the stream never shifts. Returns the acceleration [m/s^2] to apply over this step: at least
-** -b_e, and never negative at standstill (v_mps <= 0). info may be NULL. */
+** are drawn from rng every step, whatever the situation, so the stream never shifts.
+** Returns the acceleration [m/s^2] to apply over this step: at least -b_e, and never
+** negative at standstill (v_mps <= 0). info may be NULL. */
 double cp_human_step(const cp_human_params *p, cp_human_state *st, const cp_human_input *in,
                      double v_mps, cp_rng *rng, double dt_s, cp_human_info *info);
 

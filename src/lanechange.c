@@ -79,7 +79,8 @@ cp_lc_decision cp_lc_decide(const cp_lc_params *p, cp_lc_state *st, const cp_lc_
         if (sc->eligible && sc->mobil.change) {
             sc->score = sc->platoon_size;
         }
-        if (sc->score != CP_LC_NONE && (best == CP_LC_CURRENT || better(sc, &out.lanes[best]))) {
+        if (sc->score != CP_LC_NONE &&
+            (best == CP_LC_CURRENT || better(sc, &out.lanes[best]))) {
             best = j;
         }
     }

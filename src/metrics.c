@@ -12,13 +12,14 @@ cp_metrics_params cp_metrics_defaults(void) {
 
 int cp_metrics_check(const cp_metrics_params *p, cp_diag *d) {
     if (!(p->warmup_s >= 0.0 && p->warmup_s <= 1e6)) {
-        return cp_diag_set(d, CP_EINVAL, NULL, 0, "metrics.warmup_s = %g is outside [0, 1e6]",
-                           p->warmup_s);
+        return cp_diag_set(d, CP_EINVAL, NULL, 0,
+                           "metrics.warmup_s = %g is outside [0, 1e6]", p->warmup_s);
     }
     return CP_OK;
 }
 
-void cp_metrics_vehicle_init(cp_metrics_vehicle *m, cp_kind kind, double th_s, double r_m) {
+void cp_metrics_vehicle_init(cp_metrics_vehicle *m, cp_kind kind, double th_s,
+                             double r_m) {
     m->kind = kind;
     m->th_s = th_s;
     m->r_m = r_m;
@@ -170,6 +171,8 @@ const char *cp_metrics_kind_name(cp_kind kind) {
         return "automated";
     case CP_KIND_LEAD:
         return "lead";
+    case CP_KIND_NONE:
+        break;
     }
     return "unknown";
 }
@@ -207,7 +210,7 @@ int cp_metrics_write_csv(FILE *f, const cp_metrics_vehicle *v, int n,
         fputc('\n', f);
     }
     if (ferror(f)) {
-        return cp_diag_set(d, CP_EIO, NULL, 0, "cannot write the per-vehicle metrics CSV");
+        return cp_diag_set(d, CP_EIO, NULL, 0, "cannot write the per-vehicle CSV");
     }
     return CP_OK;
 }

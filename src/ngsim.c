@@ -115,7 +115,8 @@ int cp_ngsim_load(cp_ngsim_data *data, const char *path, cp_diag *d) {
         if (line == 1) {
             if (strncmp(buf, HEADER, strlen(HEADER)) != 0 ||
                 strspn(buf + strlen(HEADER), "\r\n") != strlen(buf + strlen(HEADER))) {
-                rc = cp_diag_set(d, CP_EINVAL, path, line, "expected the header '%s'", HEADER);
+                rc = cp_diag_set(d, CP_EINVAL, path, line, "expected the header '%s'",
+                                 HEADER);
                 goto fail;
             }
             continue;
@@ -167,9 +168,9 @@ int cp_ngsim_load(cp_ngsim_data *data, const char *path, cp_diag *d) {
             goto fail;
         }
         if (fabs(x[2] - (double)cur->n * CP_NGSIM_DT_S) > T_TOL_S) {
-            rc = cp_diag_set(d, CP_EINVAL, path, line, "vehicle %d: t_s = %g, expected %.1f "
-                             "(samples every %g s from 0)", id, x[2],
-                             (double)cur->n * CP_NGSIM_DT_S, CP_NGSIM_DT_S);
+            rc = cp_diag_set(d, CP_EINVAL, path, line,
+                             "vehicle %d: t_s = %g, expected %.1f (samples every %g s)", id,
+                             x[2], (double)cur->n * CP_NGSIM_DT_S, CP_NGSIM_DT_S);
             goto fail;
         }
         rc = push_sample(cur, &scap, x[4], x[5]);

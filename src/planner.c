@@ -17,8 +17,13 @@ cp_ctrl cp_planner_choose(cp_functionality func, const cp_planner_links *links) 
 void cp_planner_init(cp_planner_state *st, const cp_acc_params *acc, const cp_pt_params *pt,
                      const cp_caccu_params *caccu, double dt_s) {
     st->mode = CP_CTRL_ACC;
+    st->retarget = 0;
     cp_cacc_init(&st->cacc, acc, pt, dt_s);
     cp_caccu_init(&st->caccu, caccu, acc, pt, dt_s);
+}
+
+void cp_planner_retarget(cp_planner_state *st) {
+    st->retarget = 1;
 }
 
 void cp_planner_command(cp_planner_state *st, const cp_acc_params *acc, cp_ctrl mode,
@@ -26,9 +31,10 @@ void cp_planner_command(cp_planner_state *st, const cp_acc_params *acc, cp_ctrl 
     if (!in->leader.found || (mode != CP_CTRL_CACC && mode != CP_CTRL_CACCU)) {
         mode = CP_CTRL_ACC;
     }
-    out->entered = mode != st->mode;
+    out->entered = mode != st->mode || (st->retarget && mode != CP_CTRL_ACC);
     out->mode = mode;
     st->mode = mode;
+    st->retarget = 0;
     double cruise = cp_acc_cruise(acc, in->v_mps);
     if (!in->leader.found) {
         out->ff_mps2 = 0.0;

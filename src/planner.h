@@ -18,10 +18,18 @@
 ** steady-state feed-forward f = a_pred; at equilibrium with zero accelerations nothing
 ** moves, and a CACC -> CACCu switch in a uniformly accelerating string is continuous.
 **
-** Typical use in the step loop, per automated vehicle and tick:
-**   cp_ctrl m = cp_planner_choose(func, &links);     links from SVIS + cp_v2v_receive_fresh
-**   cp_planner_command(&st, &cfg->acc, m, &in, &out); in from radar, own state and V2V
+** Typical use in the step loop, per automated vehicle and tick (after every connected
+** vehicle has called cp_v2v_send for this tick):
+**   links.pred = SVIS verdict on i-1;  links.pred_fresh = cp_v2v_receive_fresh(&ch[i-1],
+**       &cfg->v2v, t, &msg1);  likewise pred2 / pred2_fresh / msg2 for i-2
+**   in.leader = radar view of i-1; in.v_mps, in.a_mps2 = pt.v_mps, pt.a_mps2;
+**   in.a_pred_mps2 = msg1.a_mps2; in.a_pred2_mps2 = msg2.a_mps2   (when fresh)
+**   cp_ctrl m = cp_planner_choose(func, &links);
+**   cp_planner_command(&st, &cfg->acc, m, &in, &out);
 **   u_sat = cp_pt_step(&pt, &cfg->powertrain, out.u_mps2, dt);   out.mode is the mode used
+** When the vehicle whose acceleration feeds the filter (i-1 in CACC, i-2 in CACCu) becomes
+** a different vehicle (cut-in, cut-out, lane change, a new SVIS identity), call
+** cp_planner_retarget so that the filter restarts from the new input.
 */
 #ifndef CP_PLANNER_H
 #define CP_PLANNER_H
@@ -61,6 +69,7 @@ typedef struct cp_planner_out {
 /* Caller-owned planner memory of one vehicle. */
 typedef struct cp_planner_state {
     cp_ctrl mode;           /* mode used at the previous tick (ACC after init) */
+    int retarget;           /* 1: the next CACC / CACCu command re-enters its mode */
     cp_cacc_state cacc;     /* CACC feed-forward */
     cp_caccu_state caccu;   /* CACCu estimator and feed-forward */
 } cp_planner_state;
@@ -72,6 +81,10 @@ cp_ctrl cp_planner_choose(cp_functionality func, const cp_planner_links *links);
 ** must have passed cp_acc_check, cp_pt_check and cp_caccu_check. */
 void cp_planner_init(cp_planner_state *st, const cp_acc_params *acc, const cp_pt_params *pt,
                      const cp_caccu_params *caccu, double dt_s);
+
+/* Marks that the predecessor or second predecessor is a different vehicle from now on:
+** the next CACC or CACCu command initialises its filter again, as on entry. */
+void cp_planner_retarget(cp_planner_state *st);
 
 /* Computes the command of mode (CP_CTRL_ACC, CP_CTRL_CACC or CP_CTRL_CACCU; any other value
 ** is treated as ACC) for this tick and advances that mode's filter; out receives the

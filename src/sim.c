@@ -37,6 +37,7 @@ static const char *kind_type(const sim *s, cp_kind k) {
     case CP_KIND_LEAD:
         return "LEAD";
     case CP_KIND_AUTO:
+    case CP_KIND_NONE:
         break;
     }
     return cp_functionality_names[s->cfg->cav.functionality];
@@ -44,6 +45,10 @@ static const char *kind_type(const sim *s, cp_kind k) {
 
 /* Equilibrium bumper gap of a follower's own law at speed v (spec 9, "Open"). */
 static double equilibrium_gap(const sim *s, const veh *f, double v_mps) {
+    if (f->kind == CP_KIND_NONE) {
+        /* an empty slot keeps the room of a human of mean headway */
+        return 2.0 + 0.5 * (s->cfg->human.t_min_s + s->cfg->human.t_max_s) * v_mps;
+    }
     if (f->kind == CP_KIND_AUTO) {
         return s->cfg->acc.r_m + s->cfg->acc.th_s * v_mps;
     }
@@ -162,6 +167,9 @@ static int insert_fleet(sim *s, cp_diag *d) {
             veh *v = &s->v[order[j]];
             if (j > 0) {
                 pos -= s->v[order[j - 1]].length_m + equilibrium_gap(s, v, v0);
+            }
+            if (v->kind == CP_KIND_NONE) {
+                continue;
             }
             sv_vehicle_spec spec = {.id = v->id, .route = c->scenario.route,
                                     .type = kind_type(s, v->kind), .lane_index = l,
@@ -355,6 +363,7 @@ static int tick(sim *s, double t_s, cp_diag *d) {
     if ((rc = broadcast(s, t_s - c->run.step_s, d)) != CP_OK) {
         return rc;
     }
+    sim_lc_table(s);
     for (int i = 0; i < s->nv; i++) {
         veh *v = &s->v[i];
         if (v->state != VEH_DRIVING || v->snap < 0) {
@@ -445,6 +454,8 @@ static void sim_free(sim *s) {
     free(s->conn);
     free(s->xkeys);
     free(s->cands);
+    free(s->nb);
+    free(s->nb_of);
     json_decref(s->collisions);
     cp_idmap_free(&s->ids);
 }
@@ -464,8 +475,10 @@ static int setup(sim *s, cp_diag *d) {
     s->conn = calloc((size_t)s->nv, sizeof *s->conn);
     s->xkeys = calloc((size_t)s->nv, sizeof *s->xkeys);
     s->cands = calloc((size_t)s->cands_cap, sizeof *s->cands);
+    s->nb = calloc((size_t)s->nv, sizeof *s->nb);
+    s->nb_of = calloc((size_t)s->nv, sizeof *s->nb_of);
     if (s->snap == NULL || s->idbuf == NULL || s->coll == NULL || s->conn == NULL ||
-        s->xkeys == NULL || s->cands == NULL) {
+        s->xkeys == NULL || s->cands == NULL || s->nb == NULL || s->nb_of == NULL) {
         return cp_diag_set(d, CP_ENOMEM, NULL, 0, "out of memory");
     }
     int rc = cp_svis_params_derive(&s->svis, &c->svis, c->v2v.gps_sd_m,
@@ -491,6 +504,9 @@ static int setup(sim *s, cp_diag *d) {
     if (s->collisions == NULL) {
         return cp_diag_set(d, CP_ENOMEM, NULL, 0, "out of memory");
     }
+    cp_idm_params human_idm = cp_human_params_from_cfg(&c->human).idm;
+    s->mobil_idm = cp_mobil_idm_make(&human_idm, 0.5 * (c->human.t_min_s + c->human.t_max_s),
+                                     c->acc.th_s);
     s->metrics = cp_metrics_defaults();
     s->fuel = cp_fuel_defaults();
     return CP_OK;
@@ -522,6 +538,9 @@ static json_t *string_report(const sim *s) {
         int pos = 0;
         for (int i = lanes + l; i < s->nv; i += lanes) {
             const veh *v = &s->v[i];
+            if (v->kind == CP_KIND_NONE) {
+                continue;
+            }
             cp_metrics_values mv;
             cp_metrics_vehicle_values(&v->metrics, &mv);
             json_t *o = json_object();
@@ -542,6 +561,48 @@ static json_t *string_report(const sim *s) {
         }
     }
     return arr;
+}
+
+/* Lane changes of the automated vehicles and the platoon-size distribution (CACC time of
+** automated vehicles by the size of the platoon they drive in, lead vehicle included). */
+static json_t *lane_change_report(const sim *s) {
+    long changes = 0, requests = 0, unsafe = 0;
+    int n_auto = 0;
+    double veh_time_s = 0.0;
+    for (int i = 0; i < s->nv; i++) {
+        const veh *v = &s->v[i];
+        if (v->kind != CP_KIND_AUTO) {
+            continue;
+        }
+        n_auto++;
+        changes += v->lane_changes;
+        requests += v->lc_requests;
+        unsafe += v->lc_unsafe_ticks;
+        veh_time_s += v->metrics.time_s;
+    }
+    json_t *j = json_object();
+    json_object_set_new(j, "total", json_integer(changes));
+    json_object_set_new(j, "requests", json_integer(requests));
+    json_object_set_new(j, "waited_unsafe_s", json_real(unsafe * s->cfg->run.step_s));
+    json_object_set_new(j, "per_cav", json_real(n_auto ? (double)changes / n_auto : 0.0));
+    json_object_set_new(j, "per_vehicle_hour",
+                        json_real(veh_time_s > 0 ? changes / (veh_time_s / 3600.0) : 0.0));
+    double total = 0.0;
+    for (int k = 2; k <= SIM_MAX_PLATOON; k++) {
+        total += s->platoon_time[k];
+    }
+    json_t *dist = json_object();
+    for (int k = 2; k <= SIM_MAX_PLATOON; k++) {
+        if (s->platoon_time[k] > 0) {
+            char key[16];
+            snprintf(key, sizeof key, k == SIM_MAX_PLATOON ? "%d+" : "%d", k);
+            json_object_set_new(dist, key, json_real(s->platoon_time[k] / total));
+        }
+    }
+    json_t *out = json_object();
+    json_object_set_new(out, "lane_changes", j);
+    json_object_set_new(out, "platoon_size_share", dist);
+    return out;
 }
 
 /* The run's "svis" and "metrics" objects, and the per-vehicle CSV. */
@@ -571,6 +632,9 @@ static int report(sim *s, cp_diag *d) {
     json_object_set_new(sv, "unusable", json_integer(unusable));
     json_object_set_new(sv, "unusability_rate", json_real(ur));
     json_object_set_new(j, "svis", sv);
+    json_t *lc = lane_change_report(s);
+    json_object_update(j, lc);
+    json_decref(lc);
     json_object_set_new(j, "collision_pairs", json_integer((json_int_t)json_array_size(s->collisions)));
     json_object_set_new(j, "collision_events", json_incref(s->collisions));
 
@@ -655,14 +719,14 @@ int cp_sim_run(const cp_config *cfg, const cp_sim_opts *o, cp_run_result *r, cp_
     }
     r->sim_time_s = t;
     for (int i = 0; i < s.nv; i++) {
-        if (s.v[i].state == VEH_PENDING) {
+        if (s.v[i].state == VEH_PENDING && s.v[i].kind != CP_KIND_NONE) {
             r->insertion_refused++;
         }
     }
     rc = report(&s, d);
 done:
-    r->vehicles = s.nv;
     for (int i = 0; i < s.nv; i++) {
+        r->vehicles += s.v[i].kind != CP_KIND_NONE;
         r->n_leaders += s.v[i].kind == CP_KIND_LEAD;
         r->n_auto += s.v[i].kind == CP_KIND_AUTO;
         r->n_chv += s.v[i].kind == CP_KIND_CHV;

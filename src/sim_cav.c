@@ -34,6 +34,8 @@ void sim_cav_depart(sim *s, veh *v, double v0_mps) {
         cp_svis_target_reset(&v->svis[r], -1, r, 0.0);
         v->shown[r] = CP_VERDICT_UNKNOWN;
     }
+    cp_lc_init(&v->lc);
+    v->last_lane = -1;
 }
 
 /* Binary search: first position in s->conn whose vehicle has x >= x_m. */
@@ -80,7 +82,19 @@ static int gather_candidates(sim *s, const veh *e, double t_state_s) {
 static cp_verdict classify(sim *s, veh *e, int r, int t, double t_state_s) {
     cp_svis_target *st = &e->svis[r];
     if (st->target != t) {
-        cp_svis_target_reset(st, t, r, t_state_s);
+        /* After a lane change the new predecessor is the adjacent-lane leader classified
+        ** last tick: its verdict carries over (spec 3.3). */
+        int from = -1;
+        if (r == CP_SVIS_ROLE_FRONT && t >= 0) {
+            from = e->svis[CP_SVIS_ROLE_LEFT].target == t    ? CP_SVIS_ROLE_LEFT
+                   : e->svis[CP_SVIS_ROLE_RIGHT].target == t ? CP_SVIS_ROLE_RIGHT
+                                                             : -1;
+        }
+        if (from >= 0) {
+            cp_svis_target_adopt(st, &e->svis[from]);
+        } else {
+            cp_svis_target_reset(st, t, r, t_state_s);
+        }
     }
     if (t < 0) {
         return CP_VERDICT_UNKNOWN;
@@ -142,6 +156,10 @@ int sim_cav_tick(sim *s, veh *v, double t_s) {
     const cp_functionality func = (cp_functionality)c->cav.functionality;
     const double dt = c->run.step_s, t_state = t_s - dt;
     const sv_vehicle *me = &s->snap[v->snap];
+    if (v->last_lane >= 0 && me->lane_index != v->last_lane) {
+        v->lane_changes++;
+    }
+    v->last_lane = me->lane_index;
     if (v->commanded) {
         double err = fabs(me->v_mps - v->v_cmd_mps);
         if (err > s->res->speed_tracking_max_error_mps) {
@@ -178,6 +196,17 @@ int sim_cav_tick(sim *s, veh *v, double t_s) {
             links.pred2 = classify(s, v, CP_SVIS_ROLE_SECOND, second, t_state);
             links.pred2_fresh = identified_accel(s, v, CP_SVIS_ROLE_SECOND, t_state,
                                                  &in.a_pred2_mps2);
+        }
+    }
+    if (func == CP_FUNC_CAVU_LC) {
+        /* spec 10 steps 2-3: classify the adjacent-lane leaders, then decide */
+        int left, right;
+        sim_lc_adjacent(s, v, &left, &right);
+        classify(s, v, CP_SVIS_ROLE_LEFT, left, t_state);
+        classify(s, v, CP_SVIS_ROLE_RIGHT, right, t_state);
+        int rc = sim_lc_tick(s, v, t_state);
+        if (rc != CP_OK) {
+            return rc;
         }
     }
 

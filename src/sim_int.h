@@ -11,6 +11,7 @@
 #include "cp_rng.h"
 #include "fleet.h"
 #include "idmap.h"
+#include "lanechange.h"
 #include "metrics.h"
 #include "modes.h"
 #include "planner.h"
@@ -22,6 +23,9 @@
 #include "v2v.h"
 
 enum veh_state { VEH_PENDING = 0, VEH_DRIVING = 1, VEH_GONE = 2 };
+
+/* Platoon sizes tallied separately; larger ones count in the last bin. */
+#define SIM_MAX_PLATOON 16
 
 /* SVIS targets an automated vehicle classifies (index = cp_svis_role). */
 #define SIM_ROLES CP_SVIS_ROLE_COUNT
@@ -48,6 +52,11 @@ typedef struct veh {
     cp_svis_target svis[SIM_ROLES];
     cp_verdict shown[SIM_ROLES]; /* verdicts shown in FCD, to write only changes */
     cp_metrics_vehicle metrics;
+    cp_lc_state lc;            /* CAVu-LC */
+    int last_lane;             /* lane index at the previous tick, -1 before the first */
+    int lane_changes;          /* lane changes carried out */
+    int lc_requests;           /* lane changes requested */
+    long lc_unsafe_ticks;      /* ticks with an eligible lane whose gap MOBIL found unsafe */
 } veh;
 
 typedef struct sim {
@@ -77,6 +86,11 @@ typedef struct sim {
     cp_metrics_params metrics;
     cp_fuel_params fuel;
     json_t *collisions; /* unique (collider, victim) pairs: first time, lane, position */
+    cp_nb_entry *nb;    /* this tick's vehicles sorted by (lane, position) */
+    size_t nnb;
+    int *nb_of;         /* vehicle index -> position in nb, -1 when absent */
+    cp_mobil_idm mobil_idm;
+    double platoon_time[SIM_MAX_PLATOON + 1]; /* CACC CAV-time by platoon size [s] */
     double mode_time[3];
     double auto_time;
 } sim;
@@ -93,5 +107,17 @@ int sim_cav_tick(sim *s, veh *v, double t_s);
 
 /* Sets up the automated vehicle v at departure (powertrain, planner, SVIS targets). */
 void sim_cav_depart(sim *s, veh *v, double v0_mps);
+
+/* Builds this tick's neighbour table (every vehicle present, sorted by lane and
+** position) and tallies the platoon sizes. */
+void sim_lc_table(sim *s);
+
+/* The nearest vehicles ahead of e in the lanes left and right of its own (vehicle
+** indices, -1 when there is none or no such lane), within radar range. */
+void sim_lc_adjacent(const sim *s, const veh *e, int *left, int *right);
+
+/* Algorithm 1 for the CAVu-LC vehicle e (spec 5.2), with its current SVIS verdicts; asks
+** SUMO for the change it decides. */
+int sim_lc_tick(sim *s, veh *e, double t_s);
 
 #endif

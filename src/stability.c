@@ -109,7 +109,8 @@ static void refine_peak(const cp_stab_params *p, cp_stab_case c, double lo, doub
     gsl_function fn = {.function = neg_gain, .params = &x};
     gsl_error_handler_t *old = gsl_set_error_handler_off();
     gsl_min_fminimizer *m = gsl_min_fminimizer_alloc(gsl_min_fminimizer_brent);
-    if (m != NULL && gsl_min_fminimizer_set(m, &fn, log(mid), log(lo), log(hi)) == GSL_SUCCESS) {
+    if (m != NULL &&
+        gsl_min_fminimizer_set(m, &fn, log(mid), log(lo), log(hi)) == GSL_SUCCESS) {
         for (int it = 0; it < 100; it++) {
             if (gsl_min_fminimizer_iterate(m) != GSL_SUCCESS) {
                 break;
@@ -206,7 +207,8 @@ int cp_stab_platoon_sim(const cp_stab_params *p, cp_stab_case c, const cp_stab_s
         !(sc->v0_mps > 0.0) || (int)c < 0 || c >= CP_STAB_CASE_COUNT) {
         return cp_diag_set(d, CP_EINVAL, NULL, 0, "bad stability scenario");
     }
-    int with_humans = c == CP_STAB_ACC_HUMAN || c == CP_STAB_CACCU_HUMAN || c == CP_STAB_HUMAN;
+    int with_humans =
+        c == CP_STAB_ACC_HUMAN || c == CP_STAB_CACCU_HUMAN || c == CP_STAB_HUMAN;
     cp_ctrl mode = (c == CP_STAB_CACC) ? CP_CTRL_CACC
                    : (c == CP_STAB_CACCU_HUMAN) ? CP_CTRL_CACCU : CP_CTRL_ACC;
     double kappa = 1.0 / p->caccu.t_ovm_s;
@@ -279,7 +281,8 @@ int cp_stab_platoon_sim(const cp_stab_params *p, cp_stab_case c, const cp_stab_s
                 continue;
             }
             cp_planner_input in = {
-                .leader = {.found = 1, .gap_m = gap, .range_rate_mps = ld->v_mps - s->v_mps},
+                .leader = {.found = 1, .gap_m = gap,
+                           .range_rate_mps = ld->v_mps - s->v_mps},
                 .v_mps = s->v_mps,
                 .a_mps2 = s->a_mps2,
                 .a_pred_mps2 = ld->a_mps2,

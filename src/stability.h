@@ -7,9 +7,9 @@
 ** 1. Frequency response. Every block is taken with the coefficients the runtime computes
 **    (cp_pt_init: phi and D; cp_cacc_init: psi and tau/T_h; cp_caccu_gamma_tustin: the
 **    biquad) and evaluated at z = exp(j w dt), q = 1/z:
-**      powertrain P = (1 - phi) q^(1+D) / (1 - phi q)      a[k+1] = phi a[k] + (1-phi) u[k-D]
-**      speed      I = dt q / (1 - q)                        v[k+1] = v[k] + dt a[k]
-**      position   Q = q / (1 - q) (dt I + dt^2 / 2)         x[k+1] = x[k] + dt v[k] + dt^2 a[k]/2
+**      powertrain P = (1 - phi) q^(1+D) / (1 - phi q),  a[k+1] = phi a[k] + (1-phi) u[k-D]
+**      speed      I = dt q / (1 - q),                   v[k+1] = v[k] + dt a[k]
+**      position   Q = q / (1 - q) (dt I + dt^2 / 2),    x[k+1] = x[k] + dt v[k] + a[k] dt^2/2
 **      CACC F     = tau/T_h + (1 - tau/T_h)(1 - psi) q / (1 - psi q)
 **    A follower with feedback to its predecessor p and feed-forward from a source src obeys
 **      A = P [(k_p Q + k_d I) A_p + Ff A_src] / (1 + P (k_p (Q + T_h I) + k_d (I + T_h))),
@@ -21,13 +21,15 @@
 **    |X_i/X_{i-2}| = H G_acc, and CACCu behind the human, (P ((k_p Q + k_d I) H + F Gamma))
 **    / den, with Gamma the Tustin estimator.
 **
-** 2. A pure-C platoon simulation (no SUMO) with the same powertrain, planner, CACC and CACCu
-**    code and the same OVM human, stepped like the runtime (commands from the states at
-**    tick k, then every vehicle integrates): a lead vehicle on a braking or a sinusoidal
-**    speed profile followed by n vehicles (all of the planner under test, or alternating
-**    human, planner). It reports, per planner vehicle, the maximum unsafe spacing error
-**    E = max_k max(0, -e[k]), e = s - r - T_h v on true states (spec 8), and the speed
-**    amplitude over the last part of the run.
+** 2. A pure-C platoon simulation (no SUMO) with the same powertrain, planner, CACC and
+**    CACCu code and the same OVM human (linear V, no clamp: the runs stay far from
+**    standstill), stepped like the runtime (commands from the states at tick k, then every
+**    vehicle integrates): a lead vehicle on a braking or a sinusoidal speed profile followed
+**    by n vehicles (all of the planner under test, or alternating human, planner). It
+**    reports, per planner vehicle, the maximum unsafe spacing error E = max_k max(0, -e[k]),
+**    e = s - r - T_h v on true states (spec 8), and the speed amplitude over the last part
+**    of the run. The cruise cap min(., cruise) of the planners is active here as in the
+**    runtime (it is left out of the linear analysis above).
 */
 #ifndef CP_STABILITY_H
 #define CP_STABILITY_H
@@ -83,7 +85,7 @@ typedef struct cp_stab_scenario {
 typedef struct cp_stab_sim_result {
     int n;                                  /* vehicles including the lead (index 0) */
     int is_planner[CP_STAB_MAX_VEH];        /* 1 for planner vehicles, 0 lead and humans */
-    double unsafe_m[CP_STAB_MAX_VEH];       /* per-vehicle E_i [m] (planners only, else 0) */
+    double unsafe_m[CP_STAB_MAX_VEH];       /* per-vehicle E_i [m] (planners, else 0) */
     double v_amp_mps[CP_STAB_MAX_VEH];      /* (max v - min v)/2 over the last measure_s */
     double max_unsafe_m;                    /* max of E_i over the planner vehicles [m] */
     double min_gap_m;                       /* smallest bumper gap of any vehicle [m] */

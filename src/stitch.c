@@ -1,15 +1,18 @@
 /*
 ** stitch.c: extended lane-leader profiles from NGSIM vehicles (see stitch.h; spec 9).
 **
-** Bridge geometry. In coordinates mirrored by s = +-1 (b = s a, w = s dv) a bridge of
-** duration T ramps the acceleration from b0 up to a plateau p at the jerk limit J, holds p
-** for h >= 0 and ramps down to b1, with max(b0, b1) <= p <= A. Its speed change is
-**   w = (p^2 - b0^2)/(2J) + p h + (p^2 - b1^2)/(2J),  h = T - (2p - b0 - b1)/J,
-** i.e. p^2 - p (J T + b0 + b1) + J w + (b0^2 + b1^2)/2 = 0, whose smaller root is the
-** plateau (the larger one would need h < 0). With T = N dt for the smallest whole N that
-** gives a root in [max(b0, b1), A], the pulse is the trapezoid of spec 9 with its plateau
-** lowered just enough to end on a sample (or a triangle, h = 0). s = sign(dv) is tried
-** first, then -sign(dv).
+** Bridge geometry. A bridge of duration T ramps the acceleration at the jerk limit J from
+** a0 to a plateau p, holds p for h >= 0 and ramps to a1, with |p| <= A. With u = sign(p -
+** a0) and w = sign(p - a1) its speed change is
+**   dv = u (p^2 - a0^2)/(2J) + p h + w (p^2 - a1^2)/(2J),
+**   h = T - (u (p - a0) + w (p - a1))/J,
+** i.e. -(u + w)/(2J) p^2 + (T + (u a0 + w a1)/J) p - (u a0^2 + w a1^2)/(2J) - dv = 0.
+** For T = N dt, N = 1, 2, ..., each sign pair (u, w) is solved and the first root that is
+** consistent with its signs, within [-A, A] and with h >= 0 is the bridge: the shortest
+** whole-sample bridge. For a0 = a1 = 0 this is spec 9's trapezoid (u = w = sign(dv)) with
+** its plateau lowered just enough to end on a sample, or its triangle (h = 0, peak
+** sqrt(J |dv|)); the other sign pairs cover boundary accelerations that would make the
+** plain pulse overshoot (a dip before a rise, or a monotone ramp through p).
 */
 #include "stitch.h"
 
@@ -55,8 +58,8 @@ int cp_stitch_check(const cp_stitch_params *p, cp_diag *d) {
                            p->bridge_a_mps2);
     }
     if (!(p->bridge_jerk_mps3 > 0.0 && p->bridge_jerk_mps3 <= 10.0)) {
-        return cp_diag_set(d, CP_EINVAL, NULL, 0, "bridge_jerk_mps3 = %g is outside (0, 10]",
-                           p->bridge_jerk_mps3);
+        return cp_diag_set(d, CP_EINVAL, NULL, 0,
+                           "bridge_jerk_mps3 = %g is outside (0, 10]", p->bridge_jerk_mps3);
     }
     if (!(p->duration_s > 0.0 && p->duration_s <= 1e6)) {
         return cp_diag_set(d, CP_EINVAL, NULL, 0, "duration_s = %g is outside (0, 1e6]",
@@ -79,7 +82,8 @@ void cp_stitch_free(cp_stitch_result *r) {
     memset(r, 0, sizeof *r);
 }
 
-double cp_stitch_share(const cp_stitch_segment *segs, size_t n_segments, double duration_s) {
+double cp_stitch_share(const cp_stitch_segment *segs, size_t n_segments,
+                       double duration_s) {
     double real_s = 0.0;
     for (size_t i = 0; i < n_segments; i++) {
         if (segs[i].kind != CP_STITCH_REAL) {
@@ -93,60 +97,82 @@ double cp_stitch_share(const cp_stitch_segment *segs, size_t n_segments, double 
     return real_s / duration_s;
 }
 
-/* A planned bridge, in the mirrored coordinates of the file comment. */
+/* A planned bridge: a ramp from a0 to the plateau p, a hold, a ramp from p to a1. */
 typedef struct bridge_plan {
     int n_steps;      /* duration = n_steps dt [-] */
-    double s;         /* mirror sign [-] */
-    double b0, p;     /* start and plateau acceleration, mirrored [m/s^2] */
-    double t1, h, t3; /* ramp up, hold, ramp down [s] */
+    double a0, p;     /* start and plateau acceleration [m/s^2] */
+    double u, w;      /* sign(p - a0), sign(p - a1) [-] */
+    double t1, h, t3; /* ramp, hold, ramp [s] */
     double jerk;      /* J [m/s^3] */
 } bridge_plan;
 
-/* Plans the shortest whole-sample bridge from acceleration a0 to a1 with speed change dv.
-** Returns 1 when one exists within max_steps. */
+/* Plans the shortest whole-sample bridge from acceleration a0 to a1 (both in [-A, A]) with
+** speed change dv (see the file comment). Returns 1 when one exists within max_steps. */
 static int plan_bridge(bridge_plan *b, double a0, double a1, double dv, double A, double J,
                        double dt, int max_steps) {
-    double first = dv < 0.0 ? -1.0 : 1.0;
+    static const double signs[4][2] = {{1, 1}, {-1, -1}, {1, -1}, {-1, 1}};
     for (int n = 1; n <= max_steps; n++) {
         double T = n * dt;
-        for (int k = 0; k < 2; k++) {
-            double s = k == 0 ? first : -first;
-            double b0 = s * a0, b1 = s * a1, w = s * dv;
-            double B = J * T + b0 + b1, C = J * w + 0.5 * (b0 * b0 + b1 * b1);
-            double disc = B * B - 4.0 * C;
-            if (disc < 0.0) {
-                continue;
+        for (int c = 0; c < 4; c++) {
+            double u = signs[c][0], w = signs[c][1];
+            double al = -(u + w) / (2.0 * J), be = T + (u * a0 + w * a1) / J;
+            double ga = -(u * a0 * a0 + w * a1 * a1) / (2.0 * J) - dv;
+            double roots[2];
+            int nr = 0;
+            if (al == 0.0) {
+                roots[nr++] = -ga / be;
+            } else {
+                double disc = be * be - 4.0 * al * ga;
+                if (disc < 0.0) {
+                    continue;
+                }
+                double q = sqrt(disc);
+                roots[nr++] = (-be + q) / (2.0 * al);
+                roots[nr++] = (-be - q) / (2.0 * al);
             }
-            double p = 0.5 * (B - sqrt(disc));
-            if (p < fmax(b0, b1) - EPS || p > A + EPS) {
-                continue;
+            for (int k = 0; k < nr; k++) {
+                double p = roots[k];
+                if (!isfinite(p) || fabs(p) > A + EPS || u * (p - a0) < -EPS ||
+                    w * (p - a1) < -EPS) {
+                    continue;
+                }
+                double t1 = fabs(p - a0) / J, t3 = fabs(p - a1) / J, h = T - t1 - t3;
+                if (h < -1e-9) {
+                    continue;
+                }
+                *b = (bridge_plan){.n_steps = n, .a0 = a0, .p = p, .u = u, .w = w, .t1 = t1,
+                                   .h = fmax(h, 0.0), .t3 = t3, .jerk = J};
+                return 1;
             }
-            p = fmax(p, fmax(b0, b1));
-            double t1 = (p - b0) / J, t3 = (p - b1) / J, h = T - t1 - t3;
-            if (h < -1e-9) {
-                continue;
-            }
-            *b = (bridge_plan){.n_steps = n, .s = s, .b0 = b0, .p = p, .t1 = t1,
-                               .h = fmax(h, 0.0), .t3 = t3, .jerk = J};
-            return 1;
         }
     }
     return 0;
 }
 
-/* Speed change [m/s] of a planned bridge over its first tau seconds (real coordinates). */
+/* Speed change [m/s] of a planned bridge over its first tau seconds. */
 static double bridge_dv(const bridge_plan *b, double tau) {
-    double w = 0.0, u = fmin(tau, b->t1);
-    w += b->b0 * u + 0.5 * b->jerk * u * u;
+    double u = fmin(tau, b->t1);
+    double dv = b->a0 * u + 0.5 * b->u * b->jerk * u * u;
     if (tau > b->t1) {
         u = fmin(tau - b->t1, b->h);
-        w += b->p * u;
+        dv += b->p * u;
     }
     if (tau > b->t1 + b->h) {
         u = fmin(tau - b->t1 - b->h, b->t3);
-        w += b->p * u - 0.5 * b->jerk * u * u;
+        dv += b->p * u - 0.5 * b->w * b->jerk * u * u;
     }
-    return b->s * w;
+    return dv;
+}
+
+/* The acceleration [m/s^2] of the sample interval after sample k (the start of a piece)
+** and before it (the end of a piece). Junctions use these, not the file's a_mps2, so that
+** a bridge starts and ends at exactly the acceleration the profile's samples have. */
+static double a_after(const cp_ngsim_vehicle *v, size_t k, double dt) {
+    return k + 1 < v->n ? (v->v_mps[k + 1] - v->v_mps[k]) / dt : 0.0;
+}
+
+static double a_before(const cp_ngsim_vehicle *v, size_t k, double dt) {
+    return k > 0 ? (v->v_mps[k] - v->v_mps[k - 1]) / dt : 0.0;
 }
 
 /* Growing sample and segment buffers of a profile under construction. */
@@ -235,14 +261,16 @@ static int match(const cp_stitch_params *p, double W, const cp_ngsim_vehicle *j,
         return 0;
     }
     long e = kmax;
-    while (e > kmin && (fabs(j->a_mps2[e]) > A || fabs(j->v_mps[e] - v_e) > W)) {
+    while (e > kmin && (fabs(a_before(j, (size_t)e, p->dt_s)) > A ||
+                        fabs(j->v_mps[e] - v_e) > W)) {
         e--;
     }
     for (long s = kmin; e - s >= min_steps; s++) {
-        if (fabs(j->v_mps[s] - v_e) > W || fabs(j->a_mps2[s]) > A) {
+        double a_s = a_after(j, (size_t)s, p->dt_s);
+        if (fabs(j->v_mps[s] - v_e) > W || fabs(a_s) > A) {
             continue;
         }
-        if (plan_bridge(bp, a_e, j->a_mps2[s], j->v_mps[s] - v_e, A, J, p->dt_s,
+        if (plan_bridge(bp, a_e, a_s, j->v_mps[s] - v_e, A, J, p->dt_s,
                         max_steps)) {
             *s_out = (size_t)s;
             *e_out = (size_t)e;
@@ -250,6 +278,29 @@ static int match(const cp_stitch_params *p, double W, const cp_ngsim_vehicle *j,
         }
     }
     return 0;
+}
+
+/* Ends the profile's last real piece (from vehicle v) CP_STITCH_PULL_BACK_S earlier, or
+** further back to a sample with |a| <= A, keeping it at least min_steps long. Returns 1
+** when it did, with *a_e the acceleration at the new end. */
+static int pull_back(builder *b, const cp_ngsim_vehicle *v, const cp_stitch_params *p,
+                     long min_steps, double *a_e) {
+    cp_stitch_segment *seg = &b->seg[b->n_seg - 1];
+    const double dt = p->dt_s;
+    long src0 = llround(seg->src_t0_s / dt);
+    long len = llround((seg->t1_s - seg->t0_s) / dt);
+    long cut = llround(CP_STITCH_PULL_BACK_S / dt);
+    while (len - cut >= min_steps &&
+           fabs(a_before(v, (size_t)(src0 + len - cut), dt)) > p->bridge_a_mps2) {
+        cut++;
+    }
+    if (len - cut < min_steps || len - cut < 1) {
+        return 0;
+    }
+    b->n -= (size_t)cut;
+    seg->t1_s = seg->t0_s + (double)(len - cut) * dt;
+    *a_e = a_before(v, (size_t)(src0 + len - cut), dt);
+    return 1;
 }
 
 int cp_stitch_lane(cp_stitch_result *out, const cp_stitch_params *p,
@@ -285,7 +336,7 @@ int cp_stitch_lane(cp_stitch_result *out, const cp_stitch_params *p,
         size_t j = draw(&o, rng);
         const cp_ngsim_vehicle *v = vehicles[j];
         long e = (long)v->n - 1;
-        while (e >= 0 && fabs(v->a_mps2[e]) > A) {
+        while (e >= 1 && fabs(a_before(v, (size_t)e, dt)) > A) {
             e--;
         }
         if (e >= min_steps && e >= 1) {
@@ -318,8 +369,8 @@ int cp_stitch_lane(cp_stitch_result *out, const cp_stitch_params *p,
     memset(tried, 0, n_vehicles);
     n_tried = 0;
     int widen = 1; /* the window in use is widen * window_mps */
-    size_t n_widened = 0;
-    double a_e = vehicles[last_used]->a_mps2[(size_t)llround(b.seg[0].t1_s / dt)];
+    size_t n_widened = 0, n_pulled = 0;
+    double a_e = a_before(vehicles[last_used], (size_t)llround(b.seg[0].t1_s / dt), dt);
     while (b.n < n_total) {
         size_t j = draw(&o, rng);
         double v_e = b.v[b.n - 1];
@@ -331,11 +382,18 @@ int cp_stitch_lane(cp_stitch_result *out, const cp_stitch_params *p,
                 tried[j] = 1;
                 n_tried++;
             }
-            if (n_tried == n_vehicles) {
+            if (n_tried == n_vehicles && widen == 1 &&
+                pull_back(&b, vehicles[last_used], p, min_steps, &a_e)) {
+                /* Nothing matches: end the last real piece earlier and try again. */
+                n_pulled++;
+                memset(tried, 0, n_vehicles);
+                n_tried = 0;
+            } else if (n_tried == n_vehicles) {
                 /* Nothing matches at this window: widen it for this junction only. */
                 if (widen == CP_STITCH_MAX_WIDEN) {
-                    rc = cp_diag_set(d, CP_ENOTFOUND, NULL, 0, "at t = %.1f s no vehicle of "
-                                     "the lane matches v = %.2f m/s within %g m/s for %g s",
+                    rc = cp_diag_set(d, CP_ENOTFOUND, NULL, 0,
+                                     "at t = %.1f s no vehicle of the lane matches "
+                                     "v = %.2f m/s within %g m/s for %g s",
                                      (double)(b.n - 1) * dt, v_e, widen * p->window_mps,
                                      p->min_segment_s);
                     goto fail;
@@ -373,7 +431,7 @@ int cp_stitch_lane(cp_stitch_result *out, const cp_stitch_params *p,
         if (rc != CP_OK) {
             goto nomem;
         }
-        a_e = v->a_mps2[e];
+        a_e = a_before(v, e, dt);
         last_used = j;
         memset(tried, 0, n_vehicles);
         n_tried = 0;
@@ -405,6 +463,7 @@ int cp_stitch_lane(cp_stitch_result *out, const cp_stitch_params *p,
     out->segments = b.seg;
     out->n_segments = b.n_seg;
     out->n_widened = n_widened;
+    out->n_pulled_back = n_pulled;
     out->ngsim_share = t_end > 0.0 ? cp_stitch_share(b.seg, b.n_seg, t_end) : 1.0;
     free(o.idx);
     free(tried);
@@ -478,7 +537,8 @@ int cp_ngsim_lane_profiles_p(const char *vehicles_csv, int lanes, uint64_t seed,
                            "%d lanes", lanes, CP_STITCH_MAX_LANES);
     }
     if (!(dt_s > 0.0 && dt_s <= p->duration_s)) {
-        return cp_diag_set(d, CP_EINVAL, NULL, 0, "dt_s = %g is outside (0, duration]", dt_s);
+        return cp_diag_set(d, CP_EINVAL, NULL, 0, "dt_s = %g is outside (0, duration]",
+                           dt_s);
     }
     for (int i = 0; i < lanes; i++) {
         memset(&out[i], 0, sizeof out[i]);

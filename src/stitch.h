@@ -3,10 +3,10 @@
 ** paper III-C "Extended NGSIM-Based Simulation for Long-Distance Travel").
 **
 ** For one simulated lane and one seed, the lane's NGSIM vehicles are put in a random order
-** (stream CP_RNG_STITCH, index = simulated lane; when the order is used up it is reshuffled,
-** and the same vehicle never comes twice in a row). The profile P starts with the first
-** vehicle's whole record. Then, while P is shorter than the duration, with (v_e, a_e) the
-** last speed and acceleration of P and j the next vehicle:
+** (stream CP_RNG_STITCH, index = simulated lane; when the order is used up it is
+** reshuffled, and the same vehicle never comes twice in a row). The profile P starts with
+** the first vehicle's whole record. Then, while P is shorter than the duration, with
+** (v_e, a_e) the last speed and acceleration of P and j the next vehicle:
 **   K = {k : |v_j[k] - v_e| <= window}; skip j when K is empty or spans < min_segment;
 **   S = v_j[min K .. max K];
 **   B = a bridge from (v_e, a_e) to (S[0], a_j at S[0]): the acceleration ramps at the jerk
@@ -19,25 +19,32 @@
 ** sample of S keeps its NGSIM value exactly.
 **
 ** Chosen readings, which depart from spec 9 where it is silent or inconsistent:
+**  - a_e and a_S[0] are the accelerations of the sample intervals next to the junction
+**    (speed differences over dt), not the file's a_mps2 column, so that the acceleration
+**    is continuous across a junction to within J dt / 2.
 **  - A bridge must start at a_e and end at a_S[0] with |a| <= bridge_a_mps2 throughout, so
 **    both must satisfy |a| <= bridge_a_mps2: the segment's start is advanced (within K) to
 **    the first sample where that holds, and its end pulled back from max K to the last
-**    sample where it holds (the first vehicle's record is cut likewise). The segment must
+**    sample of K where it holds (the first vehicle's record is cut likewise). The segment must
 **    still be at least min_segment_s long. Spec 9 leaves |a| > 0.2 m/s^2 at a boundary
 **    unspecified; without this the bridge limits could not hold, or the acceleration would
 **    jump at every junction.
 **  - The pulse's plateau is lowered (or the triangle's peak) so that the bridge lasts the
-**    smallest whole number of samples that fits; the opposite-sign pulse (dipping before
-**    rising) is tried too, which avoids some advances.
+**    smallest whole number of samples that fits; the other shapes with one plateau (a dip
+**    before a rise, a monotone ramp through the plateau) are tried too, which avoids long
+**    bridges and advances when the boundary accelerations are near the limit.
 **  - A vehicle that was the last one used is skipped when it comes up again right away (so
 **    no vehicle follows itself in P even across a skipped draw).
-**  - When no vehicle of the lane matches (every one tried), the window is widened to
-**    2, 3, ... times window_mps for that one junction (the bridge gets longer), and reset
-**    afterwards. Spec 9 does not say what to do then; it happens on the US-101 data
-**    because a lane has only 16-24 usable vehicles and the end speed random-walks towards
-**    the edges of their speed range. Only beyond CP_STITCH_MAX_WIDEN windows does the call
-**    fail, with CP_ENOTFOUND. The segment's end is the last sample within the (widened)
-**    window, like max K.
+**  - When no vehicle of the lane matches (every one tried), spec 9 does not say what to
+**    do. It happens on the US-101 data: a lane has only 16-24 usable vehicles, most of
+**    them speed up along the 640 m, and the end speed random-walks towards the top of
+**    their speed range. First the end of P's last real piece is pulled back by
+**    CP_STITCH_PULL_BACK_S (further, to a sample with |a| <= bridge_a_mps2) and the match
+**    retried, as long as that piece stays min_segment_s long (the paper's "adjust the
+**    final ... of vehicle j"). When that is exhausted, the window is widened to 2, 3, ...
+**    times window_mps for that one junction (a longer bridge; the segment's end is then
+**    the last sample within the widened window) and reset afterwards. Only beyond
+**    CP_STITCH_MAX_WIDEN windows does the call fail, with CP_ENOTFOUND.
 */
 #ifndef CP_STITCH_H
 #define CP_STITCH_H
@@ -56,6 +63,7 @@
 ** configuration key for this mapping. */
 #define CP_STITCH_MAX_LANES CP_NGSIM_LANES
 #define CP_STITCH_MAX_WIDEN 10 /* widest window, in multiples of window_mps [-] */
+#define CP_STITCH_PULL_BACK_S 1.0 /* step of pulling a piece's end back [s] */
 extern const int CP_STITCH_NGSIM_LANE_OF[CP_STITCH_MAX_LANES];
 
 typedef struct cp_stitch_params {
@@ -72,7 +80,7 @@ typedef enum cp_stitch_kind { CP_STITCH_REAL = 0, CP_STITCH_BRIDGE = 1 } cp_stit
 /* One piece of a stitched profile. Times are profile times; a piece covers [t0_s, t1_s]. */
 typedef struct cp_stitch_segment {
     int kind;            /* cp_stitch_kind */
-    int vehicle_id;      /* REAL: the source NGSIM vehicle; BRIDGE: the vehicle it leads to */
+    int vehicle_id;      /* REAL: the source NGSIM vehicle; BRIDGE: the one it leads to */
     double t0_s, t1_s;   /* profile time [s] */
     double src_t0_s;     /* REAL: time in the source record of the sample at t0_s [s];
                             BRIDGE: 0 */
@@ -87,6 +95,7 @@ typedef struct cp_stitch_result {
     cp_stitch_segment *segments;   /* owned, in time order, covering [0, t_s[n-1]] */
     double ngsim_share;            /* share of [0, t_s[n-1]] in REAL segments [-] */
     size_t n_widened;              /* junctions that needed a widened window [-] */
+    size_t n_pulled_back;          /* times a real piece's end was pulled back [-] */
 } cp_stitch_result;
 
 /* The paper's values: window 1 m/s, segments >= 10 s, bridges 0.2 m/s^2 and 0.2 m/s^3,

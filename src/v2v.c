@@ -18,8 +18,9 @@ int cp_v2v_check(const cp_v2v_params *p, cp_diag *d) {
                            p->gps_sd_m);
     }
     if (p->latency_steps < 0 || p->latency_steps > CP_V2V_RING - 2) {
-        return cp_diag_set(d, CP_EINVAL, NULL, 0, "v2v latency_steps = %d is outside [0, %d]",
-                           p->latency_steps, CP_V2V_RING - 2);
+        return cp_diag_set(d, CP_EINVAL, NULL, 0,
+                           "v2v latency_steps = %d is outside [0, %d]", p->latency_steps,
+                           CP_V2V_RING - 2);
     }
     if (!(p->loss_prob >= 0.0 && p->loss_prob <= 1.0)) {
         return cp_diag_set(d, CP_EINVAL, NULL, 0, "v2v loss_prob = %g is outside [0, 1]",
@@ -51,7 +52,8 @@ void cp_v2v_channel_init(cp_v2v_channel *ch, const cp_v2v_params *p, int sender,
 
 int cp_v2v_send(cp_v2v_channel *ch, const cp_v2v_params *p, double t_s, double x_m,
                 double y_m, double v_mps, double a_mps2, cp_v2v_msg *msg_out) {
-    cp_v2v_msg m = {.sender = ch->sender, .t_send_s = t_s, .v_mps = v_mps, .a_mps2 = a_mps2};
+    cp_v2v_msg m = {.sender = ch->sender, .t_send_s = t_s, .v_mps = v_mps,
+                    .a_mps2 = a_mps2};
     m.x_m = x_m + p->gps_sd_m * cp_rng_normal(&ch->gps_rng);
     m.y_m = y_m + p->gps_sd_m * cp_rng_normal(&ch->gps_rng);
     /* Always draw, so that the loss stream advances once per tick whatever loss_prob is. */

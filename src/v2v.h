@@ -4,9 +4,10 @@
 ** Every connected vehicle (CAV types and CHVs) broadcasts one message per tick: its index,
 ** the send time, a GPS fix of its front bumper (true position plus N(0, gps_sd_m^2) on each
 ** axis, spec 3.1), its exact speed and its exact acceleration. Each sender owns one
-** cp_v2v_channel, a fixed ring of the last CP_V2V_RING messages that were not lost, plus its
-** two random streams: GPS noise (CP_RNG_GPS, sender index) and loss (CP_RNG_V2V_LOSS, sender
-** index), both seeded from the run seed, so the draws of one sender never depend on another.
+** cp_v2v_channel, a fixed ring of the last CP_V2V_RING messages that were not lost, plus
+** its two random streams: GPS noise (CP_RNG_GPS, sender index) and loss (CP_RNG_V2V_LOSS,
+** sender index), both seeded from the run seed, so one sender's draws never depend on
+** another's.
 ** A message sent at tick k is delivered latency_steps ticks later (0 by default: the spec
 ** assumes no extra latency) and is dropped with probability loss_prob (0 by default).
 **
@@ -57,7 +58,7 @@ typedef struct cp_v2v_channel {
     cp_rng loss_rng;                /* stream CP_RNG_V2V_LOSS, sender */
 } cp_v2v_channel;
 
-/* The spec defaults: gps_sd_m 1, latency_steps 0, loss_prob 0, max_age_s 0.3, range_m 300. */
+/* The defaults: gps_sd_m 1, latency_steps 0, loss_prob 0, max_age_s 0.3, range_m 300. */
 cp_v2v_params cp_v2v_defaults(void);
 
 /* Checks every range above. Returns CP_OK or CP_EINVAL with the reason in d. */

@@ -16,7 +16,7 @@ static cp_caccu_state fresh(void) {
     return st;
 }
 
-/* Continuous Gamma(j w) from the spec 2.1 closed form, alpha 0.76, beta 0.51, kappa 1/0.57. */
+/* Continuous Gamma(j w), spec 2.1 closed form: alpha 0.76, beta 0.51, kappa 1/0.57. */
 static double gamma_continuous(double w) {
     double ak = 0.76 / 0.57, ab = 0.76 + 0.51;
     double complex s = I * w;

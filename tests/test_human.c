@@ -305,6 +305,46 @@ static void test_initial_draw(void **state) {
     assert_near(l2 / n, 1.0, 0.04);
 }
 
+/* A string of 20 paper drivers (errors on, T ~ U[1, 2]) at equilibrium behind a leader
+** that brakes at 6 m/s^2 for 3 s (20 -> 2 m/s), then speeds up: nobody collides and no
+** speed goes negative. */
+static void test_string_no_collision(void **state) {
+    (void)state;
+    cp_human_params p = cp_human_defaults();
+    enum { N = 20 };
+    double x[N + 1], v[N + 1], a[N + 1];
+    cp_human_state st[N + 1];
+    cp_rng r[N + 1], tr;
+    cp_rng_seed(&tr, 5, cp_rng_stream(CP_RNG_DRIVER_PARAMS, 0));
+    x[0] = 0;
+    v[0] = 20;
+    for (int i = 1; i <= N; i++) {
+        double t = cp_rng_uniform(&tr, 1, 2);
+        cp_rng_seed(&r[i], 5, cp_rng_stream(CP_RNG_HUMAN, (uint64_t)i));
+        cp_human_init(&st[i], &p, t, DT, 0, &r[i]);
+        x[i] = x[i - 1] - 5 - (2 + t * 20) / sqrt(1 - pow(20.0 / 25, 4));
+        v[i] = 20;
+    }
+    double min_gap = INFINITY;
+    for (int k = 0; k < 1200; k++) {
+        double t = k * DT;
+        a[0] = (t >= 20 && t < 23) ? -6 : (t >= 40 && t < 45 ? 2 : 0);
+        for (int i = 1; i <= N; i++) {
+            double gap = x[i - 1] - 5 - x[i];
+            min_gap = fmin(min_gap, gap);
+            cp_human_input in = {.has_leader = 1, .gap_m = gap, .v_lead_mps = v[i - 1]};
+            a[i] = cp_human_step(&p, &st[i], &in, v[i], &r[i], DT, NULL);
+        }
+        for (int i = 0; i <= N; i++) {
+            double vn = cp_human_next_speed(v[i], a[i], DT);
+            x[i] += 0.5 * (v[i] + vn) * DT;
+            v[i] = vn;
+            assert_true(v[i] >= 0);
+        }
+    }
+    assert_true(min_gap > 0);
+}
+
 static void run_driver(uint64_t seed, uint64_t stream, double *out, int n) {
     cp_human_params p = cp_human_defaults();
     cp_rng rng;
@@ -349,6 +389,7 @@ int main(void) {
         cmocka_unit_test(test_error_statistics),
         cmocka_unit_test(test_initial_draw),
         cmocka_unit_test(test_determinism),
+        cmocka_unit_test(test_string_no_collision),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -25,7 +25,7 @@ static void test_constant_speed(void **state) {
     cp_metrics_params p = cp_metrics_defaults();
     cp_metrics_vehicle m;
     cp_metrics_vehicle_init(&m, CP_KIND_AUTO, 1.2, 2.0);
-    /* 100 s at 25 m/s, gap 37 m = r + T_h v + 5: the spacing error is +5 m, never unsafe. */
+    /* 100 s at 25 m/s, gap 37 m = r + T_h v + 5: spacing error +5 m, never unsafe. */
     feed_const(&m, &p, 1000, 25.0, 37.0, CP_CTRL_ACC);
     cp_metrics_values v;
     cp_metrics_vehicle_values(&m, &v);
@@ -61,12 +61,13 @@ static void test_braking_pulse(void **state) {
     assert_near(v.min_speed_mps, 10.0, 1e-9);
     /* e = 20 - 2 - 1.2 v is most negative at v = 20: -6 m. */
     assert_near(v.max_unsafe_spacing_error_m, 6.0, 1e-9);
-    /* braking: sum_k (0.1 v_k - 0.01) = 0.1 (1000 - 0.2 * 1225) - 0.5 = 75 m; then 50 m */
+    /* braking: sum_k (0.1 v_k - 0.01) = 0.1 (1000 - 0.2 * 1225) - 0.5 = 75 m; +50 m */
     assert_near(v.distance_m, 125.0, 1e-9);
     /* Braking ticks have P < 0 (inertia -3022 N dwarfs R < 350 N): 5 s of idle,
     ** 5 * 4.7738e-4 = 2.38690e-3 L. Cruise at 36 km/h: R = 186.176 N,
     ** P = 186.176 * 36 / 3312 = 2.02366 kW,
-    ** FC = 4.7738e-4 + 5.363e-5 * 2.02366 + 1e-6 * 4.0952 = 5.90004e-4 L/s, 5 s: 2.95002e-3.
+    ** FC = 4.7738e-4 + 5.363e-5 * 2.02366 + 1e-6 * 4.0952 = 5.90004e-4 L/s;
+    ** 5 s: 2.95002e-3 L.
     ** Total 5.33692e-3 L. */
     assert_near(v.fuel_l, 5.33692e-3, 2e-8);
 }
@@ -153,8 +154,9 @@ static void test_aggregation(void **state) {
     assert_near(s.cav.fuel_l, (x1.fuel_l + x2.fuel_l) / 2, 1e-15);
     assert_near(s.all.fuel_l, (x1.fuel_l + x2.fuel_l + x3.fuel_l + 4.7738e-3) / 4, 1e-12);
     /* L/100 km: the parked vehicle has none and is left out of that mean only */
-    assert_near(s.all.fuel_l_per_100km,
-                (x1.fuel_l_per_100km + x2.fuel_l_per_100km + x3.fuel_l_per_100km) / 3, 1e-12);
+    double sum_per_100km =
+        x1.fuel_l_per_100km + x2.fuel_l_per_100km + x3.fuel_l_per_100km;
+    assert_near(s.all.fuel_l_per_100km, sum_per_100km / 3, 1e-12);
     assert_near(x1.fuel_l_per_100km, 5.16705, 1e-4);
 
     /* a set with nobody in it */
@@ -214,7 +216,8 @@ static void test_json(void **state) {
     assert_true(json_is_null(json_object_get(cav, "fuel_l")));
     assert_near(json_real_value(json_object_get(all, "min_speed_mps")), 10.0, 1e-12);
     const char *keys[] = {"platooning_utilization", "max_unsafe_spacing_error_m",
-                          "accel_rms_mps2", "min_speed_mps", "fuel_l", "fuel_l_per_100km"};
+                          "accel_rms_mps2",         "min_speed_mps",
+                          "fuel_l",                 "fuel_l_per_100km"};
     for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++) {
         assert_true(json_is_real(json_object_get(all, keys[i])));
         assert_true(json_is_null(json_object_get(cav, keys[i])));

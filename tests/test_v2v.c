@@ -167,6 +167,36 @@ static void test_gps_noise_and_determinism(void **state) {
     assert_near(sqrt(syy / n), 1.0, 0.025);
 }
 
+/* The documented streams: GPS errors are gps_sd_m times the normals of stream
+** (seed, CP_RNG_GPS/sender), x then y; a loss is u01 < loss_prob on stream
+** (seed, CP_RNG_V2V_LOSS/sender); the GPS draws do not depend on loss_prob. */
+static void test_streams(void **state) {
+    (void)state;
+    cp_v2v_params p = cp_v2v_defaults(), q = cp_v2v_defaults();
+    p.gps_sd_m = 2.0;
+    p.loss_prob = 0.5;
+    q.gps_sd_m = 2.0;
+    cp_v2v_channel ch, noloss;
+    cp_v2v_channel_init(&ch, &p, 11, 2024, DT);
+    cp_v2v_channel_init(&noloss, &q, 11, 2024, DT);
+    cp_rng gps, loss;
+    cp_rng_seed(&gps, 2024, cp_rng_stream(CP_RNG_GPS, 11));
+    cp_rng_seed(&loss, 2024, cp_rng_stream(CP_RNG_V2V_LOSS, 11));
+    int lost = 0;
+    for (int k = 0; k < 1000; k++) {
+        cp_v2v_msg m, m2;
+        int ok = cp_v2v_send(&ch, &p, k * DT, 10.0, 20.0, 0.0, 0.0, &m);
+        cp_v2v_send(&noloss, &q, k * DT, 10.0, 20.0, 0.0, 0.0, &m2);
+        double ex = 2.0 * cp_rng_normal(&gps), ey = 2.0 * cp_rng_normal(&gps);
+        assert_near(m.x_m, 10.0 + ex, 1e-12);
+        assert_near(m.y_m, 20.0 + ey, 1e-12);
+        assert_near(m2.x_m, m.x_m, 0.0);
+        assert_int_equal(ok, !(cp_rng_u01(&loss) < 0.5));
+        lost += !ok;
+    }
+    assert_true(lost > 400 && lost < 600);
+}
+
 static void test_range(void **state) {
     (void)state;
     cp_v2v_params p = cp_v2v_defaults();
@@ -182,6 +212,7 @@ int main(void) {
         cmocka_unit_test(test_stale_after_silence),
         cmocka_unit_test(test_loss),
         cmocka_unit_test(test_gps_noise_and_determinism),
+        cmocka_unit_test(test_streams),
         cmocka_unit_test(test_range),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

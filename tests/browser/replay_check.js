@@ -6,9 +6,10 @@
 //
 // Steps: open the page; wait for window.replay; record the vehicles drawn on the canvas at
 // frame 0; move the time slider (a real input on the range element); record them again;
-// click the centre of one drawn vehicle rectangle with the mouse; read the info panel;
-// press Play and check that time advances; take a screenshot. Exit 0 when the browser ran
-// (whatever it observed), 1 when it could not be started or the page failed.
+// click the centre of one drawn vehicle rectangle (one with a leader) with the mouse;
+// read the info panel; press Play and check that time advances; take a screenshot. Exit 0
+// when the browser ran (whatever it observed), 1 when it could not be started or the page
+// failed.
 "use strict";
 const path = require("path");
 const { chromium } = require("playwright-core");
@@ -43,9 +44,15 @@ async function main() {
     out.time1 = await page.evaluate(() => window.replay.time());
     out.visible1 = await page.evaluate(() => window.replay.visibleVehicles());
     out.drawn1 = await page.evaluate(() => window.replay.drawn());
-    // Click the centre of a drawn vehicle other than the followed one if there is one.
+    // Click the centre of the rearmost drawn vehicle that has another drawn vehicle ahead
+    // in its lane (so it has a leader and the gap is shown), else of any vehicle wholly inside
+    // the canvas.
     const box = await page.locator("#main").boundingBox();
-    const cand = out.drawn1.length > 1 ? out.drawn1[1] : out.drawn1[0];
+    const inside = out.drawn1.filter(d => d.x >= 0 && d.x + d.w <= box.width);
+    const led = inside.filter(d => out.drawn1.some(e => e.lane === d.lane &&
+                                                        e.pos_m > d.pos_m));
+    led.sort((a, b) => a.pos_m - b.pos_m);
+    const cand = led.length ? led[0] : inside[0];
     out.clicked = cand ? cand.id : null;
     if (cand) {
       await page.mouse.click(box.x + cand.x + cand.w / 2, box.y + cand.y + cand.h / 2);
