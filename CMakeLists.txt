@@ -41,6 +41,9 @@ add_library(cp_core STATIC ${CP_CORE_SRC})
 target_include_directories(cp_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(cp_core PUBLIC PkgConfig::INIH PkgConfig::JANSSON PkgConfig::GSL m)
 target_compile_definitions(cp_core PUBLIC _POSIX_C_SOURCE=200809L)
+# Default paths of the configuration (scenario files, NGSIM data) are relative to the
+# project's root, wherever the command runs from.
+target_compile_definitions(cp_core PRIVATE CP_PROJECT_ROOT="${CMAKE_SOURCE_DIR}")
 
 # The shim, built once against libsumo (in-process) and once against libtraci (socket,
 # drives a running sumo-gui). src/ does not change between the two.
@@ -65,3 +68,34 @@ target_compile_definitions(cavplatoon-traci PRIVATE CP_TRACI_BUILD=1)
 
 enable_testing()
 add_subdirectory(tests)
+
+# ---------------------------------------------------------------------------------------
+# Fuzzing (issue 11 item 3): libFuzzer targets tests/fuzz/fuzz_<reader>.c linked with
+# cp_core only, and one ctest entry per target (label "fuzz") that runs the regression
+# inputs in tests/fuzz/regress/<reader>/ and then fuzzes from tests/fuzz/seed/<reader>/ for
+# CP_FUZZ_SECONDS (default 30). clang only, in its own build folder:
+#   CC=clang-14 cmake -S . -B build-fuzz -DCMAKE_C_COMPILER=clang-14 -DCP_FUZZ=ON
+#   cmake --build build-fuzz --target cp_fuzz
+option(CP_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+if(CP_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "CP_FUZZ needs clang (-DCMAKE_C_COMPILER=clang-14)")
+  endif()
+  set(CP_FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined
+                    -fno-omit-frame-pointer)
+  # cp_core gets coverage instrumentation only; the fuzzer's main() comes with the targets.
+  target_compile_options(cp_core PRIVATE ${CP_FUZZ_FLAGS} -fsanitize=fuzzer-no-link)
+  add_custom_target(cp_fuzz)
+  foreach(reader config ngsim profile)
+    add_executable(fuzz_${reader} ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_${reader}.c)
+    target_compile_options(fuzz_${reader} PRIVATE ${CP_FUZZ_FLAGS} -fsanitize=fuzzer)
+    target_link_options(fuzz_${reader} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_libraries(fuzz_${reader} PRIVATE cp_core)
+    add_dependencies(cp_fuzz fuzz_${reader})
+    add_test(NAME fuzz_${reader}
+             COMMAND bash ${CMAKE_SOURCE_DIR}/tests/fuzz/run-fuzz.sh
+                     $<TARGET_FILE:fuzz_${reader}> ${reader})
+    set_tests_properties(fuzz_${reader} PROPERTIES LABELS fuzz TIMEOUT 600
+      ENVIRONMENT "CP_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  endforeach()
+endif()

@@ -7,6 +7,7 @@
 */
 #define _XOPEN_SOURCE 700
 #include <errno.h>
+#include <fcntl.h>
 #include <ftw.h>
 #include <jansson.h>
 #include <libgen.h>
@@ -84,6 +85,17 @@ static json_t *summary_json(const cp_config *c, const cp_run_result *r) {
         json_object_set_new(ms, cp_ctrl_names[m], json_real(r->mode_share[m]));
     }
     json_object_set_new(j, "mode_share", ms);
+    json_t *lp = json_object();
+    json_object_set_new(lp, "source",
+                        json_string(cp_leader_source_names[c->scenario.leader_source]));
+    if (c->scenario.leader_source == CP_LEADER_NGSIM) {
+        json_t *share = json_array();
+        for (int l = 0; l < c->scenario.lanes && l < 16; l++) {
+            json_array_append_new(share, json_real(r->ngsim_share[l]));
+        }
+        json_object_set_new(lp, "ngsim_share", share);
+    }
+    json_object_set_new(j, "leader_profiles", lp);
     if (r->details != NULL) {
         json_object_update(j, r->details);
     }
@@ -252,7 +264,21 @@ int cp_cmd_run(int argc, char **argv) {
     }
     cp_sim_opts so = {.out_dir = partial, .gui = gui, .trace = trace_f};
     cp_run_result res;
+    /* SUMO prints its warnings (emergency braking, ...) on stderr as well as into
+    ** DIR/sumo.log; a headless run keeps the console for its own summary or error line. */
+    fflush(stderr);
+    int saved_stderr = gui ? -1 : dup(2);
+    int devnull = saved_stderr >= 0 ? open("/dev/null", O_WRONLY) : -1;
+    if (devnull >= 0) {
+        dup2(devnull, 2);
+        close(devnull);
+    }
     rc = cp_sim_run(&cfg, &so, &res, &d);
+    if (saved_stderr >= 0) {
+        fflush(stderr);
+        dup2(saved_stderr, 2);
+        close(saved_stderr);
+    }
     if (trace_f != NULL && fclose(trace_f) != 0 && rc == CP_OK) {
         rc = cp_diag_set(&d, CP_EIO, "trace_automated.csv", 0, "cannot write");
     }

@@ -18,6 +18,7 @@
 #include <unistd.h>
 
 const char *const cp_functionality_names[] = {"AV", "CAV", "CAVu", "CAVu-LC", NULL};
+const char *const cp_leader_source_names[] = {"ngsim", "csv", NULL};
 
 typedef enum key_kind { K_DOUBLE, K_INT, K_U64, K_BOOL, K_ENUM, K_STRING, K_PATH } key_kind;
 
@@ -33,7 +34,7 @@ typedef struct key_def {
     double def;               /* numeric default (K_DOUBLE, K_INT, K_U64, K_BOOL, K_ENUM) */
     double lo, hi;            /* numeric range */
     int open;                 /* LO_OPEN | HI_OPEN */
-    const char *def_str;      /* K_STRING, K_PATH default (relative to the project root) */
+    const char *def_str;      /* K_STRING default; K_PATH default relative to the project root */
     const char *const *names; /* K_ENUM choices */
     const char *doc;          /* unit and meaning, written into the resolved config */
 } key_def;
@@ -55,9 +56,13 @@ static const key_def schema[] = {
     {"scenario", "route", K_STRING, OFF(scenario.route), 0, 0, 0, 0, "corridor", NULL,
      "route id every vehicle drives [-]"},
     INT("scenario", "lanes", scenario.lanes, 5, 1, 16, "lanes used, 0 = rightmost [-] [1, 16]"),
+    {"scenario", "leader_source", K_ENUM, OFF(scenario.leader_source), CP_LEADER_NGSIM, 0, 0,
+     0, NULL, cp_leader_source_names,
+     "ngsim | csv: lane-leader profiles stitched from NGSIM with the run seed ([ngsim], "
+     "spec 9), or read from leader_profile_dir"},
     {"scenario", "leader_profile_dir", K_PATH, OFF(scenario.leader_profile_dir), 0, 0, 0, 0,
      "sumo_scenarios/us101/profiles/synthetic", NULL,
-     "folder of lane<i>.csv speed profiles (t_s,v_mps) of the lane leaders [path]"},
+     "with leader_source = csv: folder of lane<i>.csv speed profiles (t_s,v_mps) [path]"},
     DBL("scenario", "start_pos_m", scenario.start_pos_m, 20, 0, 1e6, 0,
         "lane position of the rearmost vehicle at t = 0 [m] [0, 1e6]"),
     {"scenario", "leader_connected", K_BOOL, OFF(scenario.leader_connected), 0, 0, 1, 0,
@@ -207,9 +212,8 @@ static void *field(cp_config *c, const key_def *k) {
     return (char *)c + k->offset;
 }
 
-/* The project root, used for the defaults of path keys: the folder above configs/ when the
-** binary runs from a build tree does not matter; defaults are relative to the working
-** directory, which the README's commands set to the project root. */
+/* Defaults of path keys are relative to the project root (CP_PROJECT_ROOT, set by CMake),
+** so a configuration that leaves them out works from any working directory. */
 void cp_config_defaults(cp_config *c) {
     memset(c, 0, sizeof *c);
     for (int i = 0; i < N_KEYS; i++) {
@@ -228,8 +232,10 @@ void cp_config_defaults(cp_config *c) {
             *(uint64_t *)p = (uint64_t)k->def;
             break;
         case K_STRING:
-        case K_PATH:
             snprintf((char *)p, CP_CFG_STR_MAX, "%s", k->def_str);
+            break;
+        case K_PATH:
+            snprintf((char *)p, CP_CFG_STR_MAX, "%s/%s", CP_PROJECT_ROOT, k->def_str);
             break;
         }
     }

@@ -41,10 +41,19 @@ typedef struct cp_run_cfg {
     int fcd;           /* write fcd.xml [bool] */
 } cp_run_cfg;
 
+/* Where the lane leaders' speed profiles come from. */
+typedef enum cp_leader_source {
+    CP_LEADER_NGSIM = 0, /* stitched from NGSIM US-101 per run seed (spec 9, [ngsim]) */
+    CP_LEADER_CSV = 1    /* lane<i>.csv files in scenario.leader_profile_dir */
+} cp_leader_source;
+
+extern const char *const cp_leader_source_names[]; /* "ngsim", "csv", NULL */
+
 typedef struct cp_scenario_cfg {
     char sumo_cfg[CP_CFG_STR_MAX];           /* SUMO .sumocfg with net and types [path] */
     char route[CP_CFG_STR_MAX];              /* route id every vehicle drives [-] */
     int lanes;                               /* lanes used, indices 0..lanes-1 [-] [1, 16] */
+    int leader_source;                       /* cp_leader_source */
     char leader_profile_dir[CP_CFG_STR_MAX]; /* folder with lane<i>.csv (t_s,v_mps) [path] */
     double start_pos_m;                      /* lane position of the last vehicle [m] */
     int leader_connected;                    /* lane leaders broadcast V2V [bool] */

@@ -27,6 +27,9 @@ static const command commands[] = {
     {"stitch", cp_cmd_stitch,
      "stitch --seed S [--lanes 5] [--duration-s 1200] [--data FILE] [--config FILE] "
      "--out DIR"},
+    {"follow", cp_cmd_follow,
+     "follow --pairs PAIRS.csv --delay-s D [--seed S] [--errors on|off] [--t-s T] "
+     "[--out FILE]"},
     /* new subcommands go above this line */
 };
 

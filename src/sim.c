@@ -8,6 +8,7 @@
 #include <time.h>
 
 #include "sim_int.h"
+#include "stitch.h"
 
 volatile sig_atomic_t cp_sim_stop_requested = 0;
 
@@ -56,10 +57,19 @@ static double equilibrium_gap(const sim *s, const veh *f, double v_mps) {
 }
 
 static int load_profiles(sim *s, cp_diag *d) {
-    const cp_scenario_cfg *sc = &s->cfg->scenario;
+    const cp_config *c = s->cfg;
+    const cp_scenario_cfg *sc = &c->scenario;
     s->profiles = calloc((size_t)sc->lanes, sizeof *s->profiles);
     if (s->profiles == NULL) {
         return cp_diag_set(d, CP_ENOMEM, NULL, 0, "out of memory");
+    }
+    if (sc->leader_source == CP_LEADER_NGSIM) {
+        /* one step beyond the run, so the last command has a sample */
+        cp_stitch_params sp = cp_stitch_params_from_cfg(&c->ngsim,
+                                                        c->run.duration_s + c->run.step_s);
+        return cp_ngsim_lane_profiles_p(c->ngsim.vehicles_csv, sc->lanes, c->traffic.seed,
+                                        &sp, c->run.step_s, s->profiles, s->res->ngsim_share,
+                                        d);
     }
     for (int l = 0; l < sc->lanes; l++) {
         char path[CP_CFG_STR_MAX + 32];
@@ -68,10 +78,10 @@ static int load_profiles(sim *s, cp_diag *d) {
         if (rc != CP_OK) {
             return rc;
         }
-        if (cp_profile_duration(&s->profiles[l]) + 1e-9 < s->cfg->run.duration_s) {
+        if (cp_profile_duration(&s->profiles[l]) + 1e-9 < c->run.duration_s) {
             return cp_diag_set(d, CP_EINVAL, path, 0,
                                "profile covers %g s, less than run.duration_s = %g s",
-                               cp_profile_duration(&s->profiles[l]), s->cfg->run.duration_s);
+                               cp_profile_duration(&s->profiles[l]), c->run.duration_s);
         }
     }
     return CP_OK;

@@ -25,7 +25,7 @@ check badtype 4 "not a number" $'[traffic]\n\n[acc]\nth_s = fast\n'
 check badsection 2 "unknown section [trafic]" $'[trafic]\nseed = 1\n'
 check badenum 2 "not one of" $'[cav]\nfunctionality = XYZ\n'
 # a value that is only wrong at run time (missing profile folder) also leaves nothing
-printf '[scenario]\nleader_profile_dir = /nonexistent\n' >"$work/noprof.ini"
+printf '[scenario]\nleader_source = csv\nleader_profile_dir = /nonexistent\n' >"$work/noprof.ini"
 set +e
 "$CAVPLATOON" run "$work/noprof.ini" --out "$work/out-noprof" >/dev/null 2>"$work/e"
 rc=$?

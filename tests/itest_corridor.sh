@@ -8,7 +8,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 "$CAVPLATOON" run "$CP_SOURCE_DIR/configs/default.ini" --out "$work/run" --trace \
     --set run.duration_s=180 --set traffic.cav_share=0.3 --set traffic.chv_share=0.1 \
-    --set traffic.seed=11 >"$work/stdout"
+    --set traffic.seed=11 --set cav.functionality=AV >"$work/stdout"
 /usr/bin/python3 - "$work/run" <<'PY'
 import json, re, sys
 run = sys.argv[1]

@@ -385,8 +385,11 @@ static void test_config_section(void **state) {
     assert_near(c.ngsim.min_segment_s, 10.0, 0);
     assert_near(c.ngsim.bridge_a_mps2, 0.2, 0);
     assert_near(c.ngsim.bridge_jerk_mps3, 0.2, 0);
-    assert_string_equal(c.ngsim.vehicles_csv,
-                        "sumo_scenarios/us101/data/ngsim_lane_vehicles.csv");
+    /* path defaults are anchored at the project root */
+    const char *suffix = "/sumo_scenarios/us101/data/ngsim_lane_vehicles.csv";
+    size_t n = strlen(c.ngsim.vehicles_csv), m = strlen(suffix);
+    assert_true(n > m && c.ngsim.vehicles_csv[0] == '/');
+    assert_string_equal(c.ngsim.vehicles_csv + n - m, suffix);
     char path[64];
     write_temp(path, sizeof path, "[ngsim]\nwindow_mps = 2\nbridge_jerk_mps3 = -1\n");
     cp_diag d;
