@@ -67,6 +67,7 @@ static json_t *summary_json(const cp_config *c, const cp_run_result *r) {
     json_object_set_new(j, "cv_share", json_real(c->traffic.cav_share + c->traffic.chv_share));
     json_object_set_new(j, "cav_share", json_real(c->traffic.cav_share));
     json_object_set_new(j, "chv_share", json_real(c->traffic.chv_share));
+    json_object_set_new(j, "human_model", json_string(cp_human_model_names[c->human.model]));
     json_object_set_new(j, "vehicles", json_integer(r->vehicles));
     json_t *by = json_object();
     json_object_set_new(by, "lane_leaders", json_integer(r->n_leaders));

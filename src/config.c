@@ -500,10 +500,17 @@ int cp_config_validate(const cp_config *c, cp_diag *d) {
                            c->human.t_min_s, c->human.t_max_s);
     }
     int rc = cp_pt_check(&c->powertrain, c->run.step_s, d);
-    if (rc != CP_OK) {
-        return rc;
+    if (rc == CP_OK) {
+        rc = cp_acc_check(&c->acc, d);
     }
-    return cp_acc_check(&c->acc, d);
+    if (rc == CP_OK) {
+        cp_human_params hp = cp_human_params_from_cfg(&c->human);
+        rc = cp_human_check(&hp, c->run.step_s, d);
+    }
+    if (rc == CP_OK) {
+        rc = cp_lc_check(&c->lc, d);
+    }
+    return rc;
 }
 
 /* Shortest text that reads back as the same double. */

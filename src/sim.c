@@ -224,10 +224,7 @@ static int on_departed(sim *s, veh *v, double t_s, cp_diag *d) {
             sim_cav_depart(s, v, cp_profile_speed(&s->profiles[v->lane], 0.0));
         }
     } else {
-        rc = sv_freeze_lanes(s->sumo, v->id);
-        if (rc == CP_OK) {
-            rc = sv_set_tau(s->sumo, v->id, v->tau_s);
-        }
+        rc = sim_human_depart(s, v);
     }
     if (rc == CP_OK) {
         rc = sim_set_ctrl(s, v, v->ctrl);
@@ -384,6 +381,8 @@ static int tick(sim *s, double t_s, cp_diag *d) {
             rc = sv_set_speed(s->sumo, v->id, cp_profile_speed(&s->profiles[v->lane], tau));
         } else if (v->kind == CP_KIND_AUTO) {
             rc = sim_cav_tick(s, v, t_s);
+        } else {
+            rc = sim_human_tick(s, v);
         }
         if (rc != CP_OK) {
             return sumo_fail(s, rc, "command", d);
@@ -514,8 +513,8 @@ static int setup(sim *s, cp_diag *d) {
     if (s->collisions == NULL) {
         return cp_diag_set(d, CP_ENOMEM, NULL, 0, "out of memory");
     }
-    cp_idm_params human_idm = cp_human_params_from_cfg(&c->human).idm;
-    s->mobil_idm = cp_mobil_idm_make(&human_idm, 0.5 * (c->human.t_min_s + c->human.t_max_s),
+    s->human = cp_human_params_from_cfg(&c->human);
+    s->mobil_idm = cp_mobil_idm_make(&s->human.idm, 0.5 * (c->human.t_min_s + c->human.t_max_s),
                                      c->acc.th_s);
     s->metrics = cp_metrics_defaults();
     s->fuel = cp_fuel_defaults();

@@ -10,6 +10,7 @@
 #include "config.h"
 #include "cp_rng.h"
 #include "fleet.h"
+#include "human.h"
 #include "idmap.h"
 #include "lanechange.h"
 #include "metrics.h"
@@ -52,6 +53,9 @@ typedef struct veh {
     cp_svis_target svis[SIM_ROLES];
     cp_verdict shown[SIM_ROLES]; /* verdicts shown in FCD, to write only changes */
     cp_metrics_vehicle metrics;
+    cp_human_state human;      /* humans, [human] model = paper */
+    cp_rng human_rng;          /* their estimation errors (CP_RNG_HUMAN) */
+    int exact;                 /* CHV, model = sumo: currently of type CHV_EXACT */
     cp_lc_state lc;            /* CAVu-LC */
     int last_lane;             /* lane index at the previous tick, -1 before the first */
     int lane_changes;          /* lane changes carried out */
@@ -83,6 +87,7 @@ typedef struct sim {
     cp_svis_stats svis_stats;
     double *svis_samples[SIM_ROLES];
     FILE *svis_events;
+    cp_human_params human;
     cp_metrics_params metrics;
     cp_fuel_params fuel;
     json_t *collisions; /* unique (collider, victim) pairs: first time, lane, position */
@@ -107,6 +112,12 @@ int sim_cav_tick(sim *s, veh *v, double t_s);
 
 /* Sets up the automated vehicle v at departure (powertrain, planner, SVIS targets). */
 void sim_cav_depart(sim *s, veh *v, double v0_mps);
+
+/* Sets up a human-driven vehicle at departure (sim_human.c). */
+int sim_human_depart(sim *s, veh *v);
+
+/* A human-driven vehicle's tick: the paper model's command, or SUMO's CHV type switch. */
+int sim_human_tick(sim *s, veh *v);
 
 /* Builds this tick's neighbour table (every vehicle present, sorted by lane and
 ** position) and tallies the platoon sizes. */

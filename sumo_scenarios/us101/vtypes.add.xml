@@ -25,6 +25,14 @@
            tPersEstimate="20" sigmaerror="0" tPersDrive="3" treaction="0.9" ccoolness="0"
            jerkmax="1000" taccmax="0" startupDelay="0" lcStrategic="-1" lcSpeedGain="0"
            lcKeepRight="0" lcCooperative="0" color="90,160,255"/>
+    <!-- CHV_EXACT: a CHV behind a connected leader perceives exactly (spec 6.3); cavplatoon
+         switches a CHV between CHV and CHV_EXACT when its leader's connectivity changes. -->
+    <vType id="CHV_EXACT" vClass="passenger" length="5" width="1.8" minGap="2" accel="4"
+           decel="4" emergencyDecel="8" apparentDecel="8" maxSpeed="25" speedFactor="1"
+           speedDev="0" tau="1.5" carFollowModel="EIDM" delta="4" sigmagap="0"
+           sigmaleader="0" tPersEstimate="20" sigmaerror="0" tPersDrive="3" treaction="0.9"
+           ccoolness="0" jerkmax="1000" taccmax="0" startupDelay="0" lcStrategic="-1"
+           lcSpeedGain="0" lcKeepRight="0" lcCooperative="0" color="90,160,255"/>
     <vType id="AV" vClass="passenger" length="5" width="1.8" minGap="2" accel="4" decel="8"
            emergencyDecel="8" maxSpeed="33" speedFactor="1" speedDev="0" color="255,140,0"/>
     <vType id="CAV" vClass="passenger" length="5" width="1.8" minGap="2" accel="4" decel="8"

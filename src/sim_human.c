@@ -1,0 +1,72 @@
+/*
+** sim_human.c: human-driven vehicles (THV, CHV) in the step loop (spec 6).
+**
+** [human] model = sumo (default): SUMO moves them with the EIDM vTypes of
+** sumo_scenarios/us101/vtypes.add.xml (spec 6.6 mapping); cavplatoon only sets each
+** driver's own time headway (Vehicle.setTau) and forbids lane changes. A CHV perceives
+** exactly when its leader is connected (spec 6.3): SUMO's means for that is a type switch,
+** CHV (EIDM estimation errors on) <-> CHV_EXACT (sigmagap = sigmaleader = 0, otherwise
+** identical), made whenever the leader's connectivity changes; the driver's own headway is
+** set again after each switch, since setType replaces the vehicle-specific type. What the
+** switch does to EIDM's internal Wiener state is SUMO's business (not verified, spec 6.6).
+**
+** [human] model = paper: the paper's delayed noisy IDM (human.h: 0.9 s dead time, TTC
+** emergency braking, Wiener estimation errors) computed here and imposed through the shim
+** like an automated vehicle's speed (speed mode 0), a point mass with no powertrain.
+*/
+#include "sim_int.h"
+
+static int is_paper(const sim *s) {
+    return s->cfg->human.model == CP_HUMAN_MODEL_PAPER;
+}
+
+int sim_human_depart(sim *s, veh *v) {
+    if (is_paper(s)) {
+        int rc = sv_take_control(s->sumo, v->id);
+        if (rc == CP_OK) {
+            rc = sv_freeze_lanes(s->sumo, v->id);
+        }
+        cp_rng_seed(&v->human_rng, s->cfg->traffic.seed,
+                    cp_rng_stream(CP_RNG_HUMAN, (uint64_t)(v - s->v)));
+        cp_human_init(&v->human, &s->human, v->tau_s, s->cfg->run.step_s, 0.0, &v->human_rng);
+        return rc;
+    }
+    int rc = sv_freeze_lanes(s->sumo, v->id);
+    if (rc == CP_OK) {
+        rc = sv_set_tau(s->sumo, v->id, v->tau_s);
+    }
+    v->exact = 0;
+    return rc;
+}
+
+/* The leader of v this tick (vehicle index), or -1. */
+static int leader_of(const sim *s, const veh *v) {
+    const sv_vehicle *me = &s->snap[v->snap];
+    if (!me->has_leader) {
+        return -1;
+    }
+    int li = sim_index(s, me->leader);
+    return li >= 0 && s->v[li].snap >= 0 ? li : -1;
+}
+
+int sim_human_tick(sim *s, veh *v) {
+    int li = leader_of(s, v);
+    int exact = v->kind == CP_KIND_CHV && li >= 0 && s->v[li].connected;
+    if (!is_paper(s)) {
+        if (v->kind != CP_KIND_CHV || exact == v->exact) {
+            return CP_OK;
+        }
+        v->exact = exact;
+        int rc = sv_set_type(s->sumo, v->id, exact ? "CHV_EXACT" : "CHV");
+        return rc == CP_OK ? sv_set_tau(s->sumo, v->id, v->tau_s) : rc;
+    }
+    const sv_vehicle *me = &s->snap[v->snap];
+    cp_human_input in = {.has_leader = li >= 0, .exact = exact};
+    if (li >= 0) {
+        in.gap_m = me->gap_m;
+        in.v_lead_mps = s->snap[s->v[li].snap].v_mps;
+    }
+    double dt = s->cfg->run.step_s;
+    double a = cp_human_step(&s->human, &v->human, &in, me->v_mps, &v->human_rng, dt, NULL);
+    return sv_set_speed(s->sumo, v->id, cp_human_next_speed(me->v_mps, a, dt));
+}
