@@ -19,6 +19,7 @@
 
 const char *const cp_functionality_names[] = {"AV", "CAV", "CAVu", "CAVu-LC", NULL};
 const char *const cp_leader_source_names[] = {"ngsim", "csv", NULL};
+const char *const cp_controller_names[] = {"cavplatoon", "sumo-cacc", NULL};
 
 typedef enum key_kind { K_DOUBLE, K_INT, K_U64, K_BOOL, K_ENUM, K_STRING, K_PATH } key_kind;
 
@@ -82,6 +83,10 @@ static const key_def schema[] = {
 
     {"cav", "functionality", K_ENUM, OFF(cav.functionality), CP_FUNC_AV, 0, 0, 0, NULL,
      cp_functionality_names, "AV | CAV | CAVu | CAVu-LC (spec 4)"},
+    {"cav", "controller", K_ENUM, OFF(cav.controller), CP_CONTROLLER_CAVPLATOON, 0, 0, 0,
+     NULL, cp_controller_names,
+     "cavplatoon | sumo-cacc: our models, or SUMO's own CACC model for every automated "
+     "vehicle with no controller (a baseline for benchmarks)"},
 
     DBL("acc", "kp_per_s2", acc.kp_per_s2, 0.3, 0, 5, LO_OPEN, "k_p [1/s^2] (0, 5]"),
     DBL("acc", "kd_per_s", acc.kd_per_s, 0.7, 0, 5, 0, "k_d [1/s] [0, 5]"),

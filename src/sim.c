@@ -217,7 +217,14 @@ static int on_departed(sim *s, veh *v, double t_s, cp_diag *d) {
     int rc = CP_OK;
     v->state = VEH_DRIVING;
     v->depart_s = t_s;
-    if (v->kind == CP_KIND_LEAD || v->kind == CP_KIND_AUTO) {
+    if (v->kind == CP_KIND_AUTO && s->cfg->cav.controller == CP_CONTROLLER_SUMO_CACC) {
+        /* inserted as the functionality's type (insertion checks of CACC refuse exact
+        ** placements), then handed to SUMO's CACC model */
+        rc = sv_set_type(s->sumo, v->id, "SUMO_CACC");
+        if (rc == CP_OK) {
+            rc = sv_freeze_lanes(s->sumo, v->id);
+        }
+    } else if (v->kind == CP_KIND_LEAD || v->kind == CP_KIND_AUTO) {
         rc = sv_take_control(s->sumo, v->id);
         if (v->kind == CP_KIND_AUTO) {
             /* departure speed is the lane leader's initial speed; steady state */
@@ -380,7 +387,9 @@ static int tick(sim *s, double t_s, cp_diag *d) {
             double tau = t_s - v->depart_s + c->run.step_s;
             rc = sv_set_speed(s->sumo, v->id, cp_profile_speed(&s->profiles[v->lane], tau));
         } else if (v->kind == CP_KIND_AUTO) {
-            rc = sim_cav_tick(s, v, t_s);
+            if (c->cav.controller == CP_CONTROLLER_CAVPLATOON) {
+                rc = sim_cav_tick(s, v, t_s);
+            }
         } else {
             rc = sim_human_tick(s, v);
         }

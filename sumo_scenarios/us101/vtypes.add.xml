@@ -42,6 +42,12 @@
     <vType id="CAVu-LC" vClass="passenger" length="5" width="1.8" minGap="2" accel="4"
            decel="8" emergencyDecel="8" maxSpeed="33" speedFactor="1" speedDev="0"
            color="255,140,0"/>
+    <!-- SUMO_CACC: SUMO's own CACC car-following model with the paper's headway, for the
+         benchmark baseline ([cav] controller = sumo-cacc): SUMO alone drives it. -->
+    <vType id="SUMO_CACC" vClass="passenger" length="5" width="1.8" minGap="2" accel="4"
+           decel="8" emergencyDecel="8" maxSpeed="25" speedFactor="1" speedDev="0" tau="1.2"
+           carFollowModel="CACC" lcStrategic="-1" lcSpeedGain="0" lcKeepRight="0"
+           lcCooperative="0" color="0,120,255"/>
     <vType id="LEAD" vClass="passenger" length="5" width="1.8" minGap="2" accel="4" decel="8"
            emergencyDecel="8" maxSpeed="33" speedFactor="1" speedDev="0" color="40,40,40"/>
 </additional>
