@@ -51,6 +51,9 @@ static const key_def schema[] = {
         "simulated time [s] (0, 1e6]"),
     DBL("run", "step_s", run.step_s, 0.1, 0.001, 1, 0, "tick [s] [0.001, 1]"),
     {"run", "fcd", K_BOOL, OFF(run.fcd), 1, 0, 1, 0, NULL, NULL, "write fcd.xml [bool]"},
+    {"run", "profile", K_BOOL, OFF(run.profile), 0, 0, 1, 0, NULL, NULL,
+     "time SUMO's step, the snapshot, the models and the commands into summary.json "
+     "\"timing\" (wall-clock: not reproducible) [bool]"},
 
     {"scenario", "sumo_cfg", K_PATH, OFF(scenario.sumo_cfg), 0, 0, 0, 0,
      "sumo_scenarios/us101/us101.sumocfg", NULL, "SUMO configuration: net and types [path]"},

@@ -39,6 +39,7 @@ typedef struct cp_run_cfg {
     double duration_s; /* simulated time [s] (0, 1e6] */
     double step_s;     /* tick [s] [0.001, 1]; the paper's 0.1 */
     int fcd;           /* write fcd.xml [bool] */
+    int profile;       /* time the phases of a tick into summary.json "timing" [bool] */
 } cp_run_cfg;
 
 /* Where the lane leaders' speed profiles come from. */

@@ -354,12 +354,19 @@ static void record_metrics(sim *s, double t_state_s) {
     }
 }
 
+static double now_s(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 /* One controller tick. t_s is Simulation.getTime() after the last step: the time of the
 ** step about to be computed. SUMO's outputs label the state we snapshot now t_s - dt, and the
 ** state our commands produce t_s, which is the time our trace uses. */
 static int tick(sim *s, double t_s, cp_diag *d) {
     const cp_config *c = s->cfg;
     size_t n = 0;
+    double t0 = c->run.profile ? now_s() : 0.0;
     int rc = sv_snapshot(s->sumo, s->snap, s->snap_cap, &n, c->sensors.radar_max_range_m);
     if (rc != CP_OK) {
         return sumo_fail(s, rc, "snapshot", d);
@@ -378,14 +385,17 @@ static int tick(sim *s, double t_s, cp_diag *d) {
         return rc;
     }
     sim_lc_table(s);
+    double t1 = s->cfg->run.profile ? now_s() : 0.0;
     for (int i = 0; i < s->nv; i++) {
         veh *v = &s->v[i];
+        v->send = 0;
         if (v->state != VEH_DRIVING || v->snap < 0) {
             continue;
         }
         if (v->kind == CP_KIND_LEAD) {
             double tau = t_s - v->depart_s + c->run.step_s;
-            rc = sv_set_speed(s->sumo, v->id, cp_profile_speed(&s->profiles[v->lane], tau));
+            v->v_cmd_mps = cp_profile_speed(&s->profiles[v->lane], tau);
+            v->send = 1;
         } else if (v->kind == CP_KIND_AUTO) {
             if (c->cav.controller == CP_CONTROLLER_CAVPLATOON) {
                 rc = sim_cav_tick(s, v, t_s);
@@ -398,14 +408,21 @@ static int tick(sim *s, double t_s, cp_diag *d) {
         }
     }
     record_metrics(s, t_s - c->run.step_s);
+    double t2 = s->cfg->run.profile ? now_s() : 0.0;
+    /* the commands, all together after the models */
+    for (int i = 0; i < s->nv; i++) {
+        if (s->v[i].send && (rc = sv_set_speed(s->sumo, s->v[i].id, s->v[i].v_cmd_mps)) != CP_OK) {
+            return sumo_fail(s, rc, "speed command", d);
+        }
+    }
+    if (s->cfg->run.profile) {
+        s->timing_s[1] += t1 - t0;
+        s->timing_s[2] += t2 - t1;
+        s->timing_s[3] += now_s() - t2;
+    }
     return CP_OK;
 }
 
-static double now_s(void) {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static int open_sumo(sim *s, cp_diag *d) {
     const cp_config *c = s->cfg;
@@ -650,6 +667,15 @@ static int report(sim *s, cp_diag *d) {
     json_object_set_new(sv, "unusable", json_integer(unusable));
     json_object_set_new(sv, "unusability_rate", json_real(ur));
     json_object_set_new(j, "svis", sv);
+    if (s->cfg->run.profile) {
+        static const char *const names[4] = {"sumo_step_s", "snapshot_s", "modules_s",
+                                             "commands_s"};
+        json_t *tm = json_object();
+        for (int k = 0; k < 4; k++) {
+            json_object_set_new(tm, names[k], json_real(s->timing_s[k]));
+        }
+        json_object_set_new(j, "timing", tm);
+    }
     json_t *lc = lane_change_report(s);
     json_object_update(j, lc);
     json_decref(lc);
@@ -726,7 +752,12 @@ int cp_sim_run(const cp_config *cfg, const cp_sim_opts *o, cp_run_result *r, cp_
         if (k > 0 && (rc = tick(&s, t, d)) != CP_OK) {
             goto done;
         }
-        if ((rc = sv_step(s.sumo)) != CP_OK) {
+        double ts = cfg->run.profile ? now_s() : 0.0;
+        rc = sv_step(s.sumo);
+        if (cfg->run.profile) {
+            s.timing_s[0] += now_s() - ts;
+        }
+        if (rc != CP_OK) {
             rc = sumo_fail(&s, rc, "step", d);
             goto done;
         }

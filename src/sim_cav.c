@@ -243,5 +243,6 @@ int sim_cav_tick(sim *s, veh *v, double t_s) {
         fprintf(s->opts->trace, "%.3f,%s,%s,%.9g,%.9g,%.9g\n", t_s, v->id,
                 cp_ctrl_names[out.mode], u_sat, v->pt.a_mps2, v->pt.v_mps);
     }
-    return sv_set_speed(s->sumo, v->id, v->v_cmd_mps);
+    v->send = 1; /* sent with the others after the module loop (sim.c) */
+    return CP_OK;
 }

@@ -68,5 +68,7 @@ int sim_human_tick(sim *s, veh *v) {
     }
     double dt = s->cfg->run.step_s;
     double a = cp_human_step(&s->human, &v->human, &in, me->v_mps, &v->human_rng, dt, NULL);
-    return sv_set_speed(s->sumo, v->id, cp_human_next_speed(me->v_mps, a, dt));
+    v->v_cmd_mps = cp_human_next_speed(me->v_mps, a, dt);
+    v->send = 1;
+    return CP_OK;
 }

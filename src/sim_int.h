@@ -45,6 +45,7 @@ typedef struct veh {
     cp_pt_state pt;
     cp_rng radar;      /* the ego radar's noise (ACC range and rate, SVIS measurements) */
     double v_cmd_mps;  /* speed commanded for the end of the current step */
+    int send;          /* 1 when v_cmd_mps is to be sent this tick */
     int commanded;
     cp_v2v_channel v2v;        /* connected vehicles: this vehicle's broadcasts */
     cp_v2v_msg msg_now;        /* the message broadcast this tick (own GPS fix) */
@@ -96,6 +97,7 @@ typedef struct sim {
     int *nb_of;         /* vehicle index -> position in nb, -1 when absent */
     cp_mobil_idm mobil_idm;
     double platoon_time[SIM_MAX_PLATOON + 1]; /* CACC CAV-time by platoon size [s] */
+    double timing_s[4]; /* [run] profile: SUMO step, snapshot, modules, commands [s] */
     double mode_time[3];
     double auto_time;
 } sim;
