@@ -7,8 +7,8 @@
 **                     [--t-s T] [--out FILE]
 **
 ** PAIRS.csv is tools/ngsim-extract's ngsim_pairs.csv: a header naming at least the columns
-** pair_id, t_s, x_leader_m, v_leader_mps, leader_length_m, x_follower_m, v_follower_mps (any
-** order), then one row per pair and 0.1 s step, each pair's rows together and in time
+** pair_id, t_s, x_leader_m, v_leader_mps, leader_length_m, x_follower_m,
+** v_follower_mps (any order), then one row per pair and 0.1 s step, each pair's rows together and in time
 ** order. For every pair the leader is replayed exactly as recorded (its positions are not
 ** re-integrated from its speeds) and one simulated follower starts from the recorded
 ** follower's first position and speed; each step it sees the true gap
@@ -249,8 +249,8 @@ done:
 }
 
 /* Simulates the follower of the pair in rows[0 .. n-1] and writes one CSV row per step. */
-static void follow_pair(FILE *out, const follow_row *rows, size_t n, const cp_human_params *p,
-                        double t_s, int errors, uint64_t seed) {
+static void follow_pair(FILE *out, const follow_row *rows, size_t n,
+                        const cp_human_params *p, double t_s, int errors, uint64_t seed) {
     cp_rng rng;
     cp_rng_seed(&rng, seed, cp_rng_stream(CP_RNG_HUMAN, (uint64_t)rows[0].pair_id));
     double x = rows[0].x_follower_m;
@@ -274,8 +274,8 @@ static void follow_pair(FILE *out, const follow_row *rows, size_t n, const cp_hu
                              .exact = !errors};
         cp_human_info info;
         double a = cp_human_step(p, &st, &in, v, &rng, FOLLOW_DT_S, &info);
-        fprintf(out, "%ld,%.1f,%.6f,%.6f,%.6f,%.6f,%d\n", rows[k].pair_id, rows[k].t_s, x, v,
-                a, gap, info.emergency);
+        fprintf(out, "%ld,%.1f,%.6f,%.6f,%.6f,%.6f,%d\n", rows[k].pair_id, rows[k].t_s, x,
+                v, a, gap, info.emergency);
         double v_next = cp_human_next_speed(v, a, FOLLOW_DT_S);
         /* Ballistic update (spec 0). When the car stops inside the step it travels its
         ** stopping distance v^2 / (2 |a|) and stays, as SUMO's ballistic update does; the
@@ -383,7 +383,8 @@ int cp_cmd_follow(int argc, char **argv) {
             return CP_EXIT_USAGE;
         }
     }
-    fprintf(out, "pair_id,t_s,x_follower_m,v_follower_mps,a_follower_mps2,gap_m,emergency\n");
+    fprintf(out,
+            "pair_id,t_s,x_follower_m,v_follower_mps,a_follower_mps2,gap_m,emergency\n");
     size_t start = 0;
     while (start < data.n) {
         size_t stop = start + 1;
