@@ -303,6 +303,13 @@ int sv_set_tau(sv_sim *s, const char *id, double tau_s) {
     });
 }
 
+int sv_vehicle_type(sv_sim *s, const char *id, char *buf, size_t cap) {
+    return sv_guard(s, [&] {
+        std::snprintf(buf, cap, "%s", lib::Vehicle::getTypeID(id).c_str());
+        return CP_OK;
+    });
+}
+
 int sv_set_type(sv_sim *s, const char *id, const char *type) {
     return sv_guard(s, [&] {
         lib::Vehicle::setType(id, type);

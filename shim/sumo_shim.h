@@ -120,6 +120,9 @@ int sv_change_lane(sv_sim *s, const char *id, int lane_index, double duration_s)
 /* Sets the desired time headway (SUMO's tau) of one vehicle [s]. */
 int sv_set_tau(sv_sim *s, const char *id, double tau_s);
 
+/* The vehicle type id of a vehicle (as SUMO reports it). */
+int sv_vehicle_type(sv_sim *s, const char *id, char *buf, size_t cap);
+
 /* Switches a vehicle to another vehicle type. */
 int sv_set_type(sv_sim *s, const char *id, const char *type);
 

@@ -58,9 +58,20 @@ typedef struct cp_scenario_cfg {
     char leader_profile_dir[CP_CFG_STR_MAX]; /* folder with lane<i>.csv (t_s,v_mps) [path] */
     double start_pos_m;                      /* lane position of the last vehicle [m] */
     int leader_connected;                    /* lane leaders broadcast V2V [bool] */
+    int humans_change_lanes;                 /* humans keep SUMO's lane changing [bool] */
 } cp_scenario_cfg;
 
+/* Where the vehicles come from. */
+typedef enum cp_traffic_source {
+    CP_TRAFFIC_FLEET = 0,  /* the corridor set-up: lane leaders and a column of vehicles */
+    CP_TRAFFIC_ROUTES = 1  /* SUMO's route files (e.g. NGSIM demand); kinds drawn at entry */
+} cp_traffic_source;
+
+extern const char *const cp_traffic_source_names[]; /* "fleet", "routes", NULL */
+
 typedef struct cp_traffic_cfg {
+    int source;       /* cp_traffic_source */
+    int max_vehicles; /* source = routes: most vehicles a run may see [-] [1, 1000000] */
     int vehicles;     /* vehicles behind the lane leaders [-] [0, 100000] */
     double cav_share; /* share of automated vehicles (of the [cav] functionality) [-] [0,1] */
     double chv_share; /* share of connected human-driven vehicles [-] [0, 1] */

@@ -60,8 +60,12 @@ static int load_profiles(sim *s, cp_diag *d) {
     const cp_config *c = s->cfg;
     const cp_scenario_cfg *sc = &c->scenario;
     s->profiles = calloc((size_t)sc->lanes, sizeof *s->profiles);
+    s->nprofiles = sc->lanes;
     if (s->profiles == NULL) {
         return cp_diag_set(d, CP_ENOMEM, NULL, 0, "out of memory");
+    }
+    if (c->traffic.source == CP_TRAFFIC_ROUTES) {
+        return CP_OK; /* no lane leaders */
     }
     if (sc->leader_source == CP_LEADER_NGSIM) {
         /* one step beyond the run, so the last command has a sample */
@@ -89,10 +93,96 @@ static int load_profiles(sim *s, cp_diag *d) {
 
 /* Draws the fleet and places it: per lane a leader in front, followers behind it at their
 ** equilibrium gaps, the rearmost vehicle of each lane at scenario.start_pos_m. */
+/* Fills the per-vehicle state of s->v[i], whose id, kind, lane and tau_s are set. */
+static int init_vehicle(sim *s, int i, cp_diag *d) {
+    const cp_config *c = s->cfg;
+    veh *v = &s->v[i];
+    v->length_m = 5.0; /* every vType of the corridor is 5 m long (vtypes.add.xml) */
+    v->snap = -1;
+    v->ctrl = v->kind == CP_KIND_LEAD   ? CP_CTRL_LEAD
+              : v->kind == CP_KIND_AUTO ? CP_CTRL_ACC
+                                        : CP_CTRL_HUMAN;
+    cp_rng_seed(&v->radar, c->traffic.seed, cp_rng_stream(CP_RNG_RADAR, (uint64_t)i));
+    v->connected = v->kind == CP_KIND_CHV ||
+                   (v->kind == CP_KIND_LEAD && c->scenario.leader_connected) ||
+                   (v->kind == CP_KIND_AUTO && c->cav.functionality != CP_FUNC_AV);
+    if (v->connected) {
+        cp_v2v_channel_init(&v->v2v, &c->v2v, i, c->traffic.seed, c->run.step_s);
+    }
+    if (v->kind == CP_KIND_AUTO) {
+        cp_metrics_vehicle_init(&v->metrics, v->kind, c->acc.th_s, c->acc.r_m);
+    } else {
+        /* humans: their own spacing policy, s0 (paper Table III) and own T */
+        cp_metrics_vehicle_init(&v->metrics, v->kind, v->tau_s, 2.0);
+    }
+    if (cp_idmap_put(&s->ids, v->id, i) != CP_OK) {
+        return cp_diag_set(d, CP_ENOMEM, NULL, 0, "id map full");
+    }
+    return CP_OK;
+}
+
+/* traffic.source = routes: the table starts empty and grows as vehicles enter. */
+static int build_empty(sim *s, cp_diag *d) {
+    s->cap = s->cfg->traffic.max_vehicles;
+    s->nv = 0;
+    s->v = calloc((size_t)s->cap, sizeof *s->v);
+    if (s->v == NULL || cp_idmap_init(&s->ids, (size_t)s->cap) != CP_OK) {
+        return cp_diag_set(d, CP_ENOMEM, NULL, 0, "out of memory");
+    }
+    cp_rng_seed(&s->entry_rng, s->cfg->traffic.seed, cp_rng_stream(CP_RNG_COMPOSITION, 1));
+    cp_rng_seed(&s->tau_rng, s->cfg->traffic.seed, cp_rng_stream(CP_RNG_DRIVER_PARAMS, 1));
+    return CP_OK;
+}
+
+/* A vehicle of SUMO's route files enters: it gets a slot, and a kind drawn with the
+** shares (one uniform draw per entering vehicle, in entry order): automated if it is a
+** through vehicle (type THV; ramp vehicles stay human, they need SUMO's strategic lane
+** changes), else CHV or THV. Returns its index, or -1 with d set. */
+static int register_entry(sim *s, const char *id, cp_diag *d) {
+    const cp_config *c = s->cfg;
+    if (s->nv == s->cap) {
+        cp_diag_set(d, CP_ERANGE, NULL, 0, "more than traffic.max_vehicles = %d vehicles",
+                    s->cap);
+        return -1;
+    }
+    char type[SV_ID_MAX];
+    int rc = sv_vehicle_type(s->sumo, id, type, sizeof type);
+    if (rc != CP_OK) {
+        sumo_fail(s, rc, "vehicle type", d);
+        return -1;
+    }
+    double u = cp_rng_u01(&s->entry_rng);
+    double tau = cp_rng_uniform(&s->tau_rng, c->human.t_min_s, c->human.t_max_s);
+    int i = s->nv++;
+    veh *v = &s->v[i];
+    snprintf(v->id, sizeof v->id, "%s", id);
+    v->kind = u < c->traffic.cav_share && strcmp(type, "THV") == 0 ? CP_KIND_AUTO
+              : u >= c->traffic.cav_share && u < c->traffic.cav_share + c->traffic.chv_share
+                  ? CP_KIND_CHV
+                  : CP_KIND_THV;
+    v->tau_s = v->kind == CP_KIND_AUTO ? c->acc.th_s : tau;
+    v->lane = -1;
+    if (init_vehicle(s, i, d) != CP_OK) {
+        return -1;
+    }
+    const char *new_type = v->kind == CP_KIND_AUTO ? kind_type(s, v->kind)
+                           : v->kind == CP_KIND_CHV ? "CHV"
+                                                    : NULL;
+    if (new_type != NULL && (rc = sv_set_type(s->sumo, id, new_type)) != CP_OK) {
+        sumo_fail(s, rc, "set type", d);
+        return -1;
+    }
+    return i;
+}
+
 static int build_fleet(sim *s, cp_diag *d) {
     const cp_config *c = s->cfg;
     int lanes = c->scenario.lanes, n = c->traffic.vehicles;
+    if (c->traffic.source == CP_TRAFFIC_ROUTES) {
+        return build_empty(s, d);
+    }
     s->nv = n + lanes;
+    s->cap = s->nv;
     s->v = calloc((size_t)s->nv, sizeof *s->v);
     cp_kind *kinds = malloc((size_t)(n > 0 ? n : 1) * sizeof *kinds);
     if (s->v == NULL || kinds == NULL || cp_idmap_init(&s->ids, (size_t)s->nv + 4096) != CP_OK) {
@@ -126,27 +216,9 @@ static int build_fleet(sim *s, cp_diag *d) {
     }
     free(kinds);
     for (int i = 0; i < s->nv; i++) {
-        veh *v = &s->v[i];
-        v->length_m = 5.0; /* every vType of the corridor is 5 m long (vtypes.add.xml) */
-        v->snap = -1;
-        v->ctrl = v->kind == CP_KIND_LEAD   ? CP_CTRL_LEAD
-                  : v->kind == CP_KIND_AUTO ? CP_CTRL_ACC
-                                            : CP_CTRL_HUMAN;
-        cp_rng_seed(&v->radar, c->traffic.seed, cp_rng_stream(CP_RNG_RADAR, (uint64_t)i));
-        v->connected = v->kind == CP_KIND_CHV ||
-                       (v->kind == CP_KIND_LEAD && c->scenario.leader_connected) ||
-                       (v->kind == CP_KIND_AUTO && c->cav.functionality != CP_FUNC_AV);
-        if (v->connected) {
-            cp_v2v_channel_init(&v->v2v, &c->v2v, i, c->traffic.seed, c->run.step_s);
-        }
-        if (v->kind == CP_KIND_AUTO) {
-            cp_metrics_vehicle_init(&v->metrics, v->kind, c->acc.th_s, c->acc.r_m);
-        } else {
-            /* humans: their own spacing policy, s0 (paper Table III) and own T */
-            cp_metrics_vehicle_init(&v->metrics, v->kind, v->tau_s, 2.0);
-        }
-        if (cp_idmap_put(&s->ids, v->id, i) != CP_OK) {
-            return cp_diag_set(d, CP_ENOMEM, NULL, 0, "id map full");
+        int rc = init_vehicle(s, i, d);
+        if (rc != CP_OK) {
+            return rc;
         }
     }
     return CP_OK;
@@ -154,6 +226,9 @@ static int build_fleet(sim *s, cp_diag *d) {
 
 static int insert_fleet(sim *s, cp_diag *d) {
     const cp_config *c = s->cfg;
+    if (c->traffic.source == CP_TRAFFIC_ROUTES) {
+        return CP_OK; /* SUMO inserts them from its route files */
+    }
     int lanes = c->scenario.lanes;
     int *order = malloc((size_t)s->nv * sizeof *order);
     if (order == NULL) {
@@ -226,10 +301,7 @@ static int on_departed(sim *s, veh *v, double t_s, cp_diag *d) {
         }
     } else if (v->kind == CP_KIND_LEAD || v->kind == CP_KIND_AUTO) {
         rc = sv_take_control(s->sumo, v->id);
-        if (v->kind == CP_KIND_AUTO) {
-            /* departure speed is the lane leader's initial speed; steady state */
-            sim_cav_depart(s, v, cp_profile_speed(&s->profiles[v->lane], 0.0));
-        }
+        /* an automated vehicle's models start at its first tick, from its speed then */
     } else {
         rc = sim_human_depart(s, v);
     }
@@ -273,6 +345,10 @@ static int after_step(sim *s, double t_s, cp_diag *d) {
     }
     for (size_t i = 0; i < n; i++) {
         int idx = cp_idmap_get(&s->ids, s->idbuf[i]);
+        if (idx < 0 && s->cfg->traffic.source == CP_TRAFFIC_ROUTES &&
+            (idx = register_entry(s, s->idbuf[i], d)) < 0) {
+            return d->msg[0] ? CP_ERR : CP_ENOMEM;
+        }
         if (idx >= 0 && (rc = on_departed(s, &s->v[idx], t_s, d)) != CP_OK) {
             return rc;
         }
@@ -471,7 +547,7 @@ static int open_sumo(sim *s, cp_diag *d) {
 static void sim_free(sim *s) {
     sv_close(s->sumo);
     if (s->profiles != NULL) {
-        for (int l = 0; l < s->cfg->scenario.lanes; l++) {
+        for (int l = 0; l < s->nprofiles; l++) {
             cp_profile_free(&s->profiles[l]);
         }
     }
@@ -500,18 +576,18 @@ static void sim_free(sim *s) {
 
 static int setup(sim *s, cp_diag *d) {
     const cp_config *c = s->cfg;
-    s->snap_cap = (size_t)s->nv + 1024;
+    s->snap_cap = (size_t)s->cap + 1024;
     s->idbuf_cap = s->snap_cap;
     s->coll_cap = 1024;
     s->cands_cap = CP_SVIS_MAX_CANDS;
     s->snap = calloc(s->snap_cap, sizeof *s->snap);
     s->idbuf = calloc(s->idbuf_cap, sizeof *s->idbuf);
     s->coll = calloc(s->coll_cap, sizeof *s->coll);
-    s->conn = calloc((size_t)s->nv, sizeof *s->conn);
-    s->xkeys = calloc((size_t)s->nv, sizeof *s->xkeys);
+    s->conn = calloc((size_t)s->cap, sizeof *s->conn);
+    s->xkeys = calloc((size_t)s->cap, sizeof *s->xkeys);
     s->cands = calloc((size_t)s->cands_cap, sizeof *s->cands);
-    s->nb = calloc((size_t)s->nv, sizeof *s->nb);
-    s->nb_of = calloc((size_t)s->nv, sizeof *s->nb_of);
+    s->nb = calloc((size_t)s->cap, sizeof *s->nb);
+    s->nb_of = calloc((size_t)s->cap, sizeof *s->nb_of);
     if (s->snap == NULL || s->idbuf == NULL || s->coll == NULL || s->conn == NULL ||
         s->xkeys == NULL || s->cands == NULL || s->nb == NULL || s->nb_of == NULL) {
         return cp_diag_set(d, CP_ENOMEM, NULL, 0, "out of memory");
@@ -697,7 +773,8 @@ static int report(sim *s, cp_diag *d) {
     cp_metrics_summary ms;
     cp_metrics_aggregate(&ms, mv, s->nv);
     int rc = cp_metrics_to_json(&ms, &s->metrics, j);
-    if (rc == CP_OK && strcmp(s->cfg->traffic.pattern, "random") != 0) {
+    if (rc == CP_OK && strcmp(s->cfg->traffic.pattern, "random") != 0 &&
+        s->cfg->traffic.source == CP_TRAFFIC_FLEET) {
         json_object_set_new(j, "string", string_report(s));
     }
     char path[CP_CFG_STR_MAX + 64];

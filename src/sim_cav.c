@@ -156,6 +156,11 @@ int sim_cav_tick(sim *s, veh *v, double t_s) {
     const cp_functionality func = (cp_functionality)c->cav.functionality;
     const double dt = c->run.step_s, t_state = t_s - dt;
     const sv_vehicle *me = &s->snap[v->snap];
+    if (!v->started) {
+        /* steady state at the speed it entered with */
+        sim_cav_depart(s, v, me->v_mps);
+        v->started = 1;
+    }
     if (v->last_lane >= 0 && me->lane_index != v->last_lane) {
         v->lane_changes++;
     }

@@ -31,7 +31,7 @@ int sim_human_depart(sim *s, veh *v) {
         cp_human_init(&v->human, &s->human, v->tau_s, s->cfg->run.step_s, 0.0, &v->human_rng);
         return rc;
     }
-    int rc = sv_freeze_lanes(s->sumo, v->id);
+    int rc = s->cfg->scenario.humans_change_lanes ? CP_OK : sv_freeze_lanes(s->sumo, v->id);
     if (rc == CP_OK) {
         rc = sv_set_tau(s->sumo, v->id, v->tau_s);
     }

@@ -47,6 +47,7 @@ typedef struct veh {
     double v_cmd_mps;  /* speed commanded for the end of the current step */
     int send;          /* 1 when v_cmd_mps is to be sent this tick */
     int commanded;
+    int started;       /* automated: models initialised (at the first tick) */
     cp_v2v_channel v2v;        /* connected vehicles: this vehicle's broadcasts */
     cp_v2v_msg msg_now;        /* the message broadcast this tick (own GPS fix) */
     int sent_now;
@@ -70,7 +71,11 @@ typedef struct sim {
     cp_run_result *res;
     sv_sim *sumo;
     veh *v;
-    int nv;
+    int nv;             /* vehicles in the table */
+    int cap;            /* its capacity (traffic.max_vehicles with source = routes) */
+    int nprofiles;
+    cp_rng entry_rng;   /* source = routes: kinds drawn at entry */
+    cp_rng tau_rng;     /* and the drivers' headways */
     cp_idmap ids;
     cp_profile *profiles;
     sv_vehicle *snap;
