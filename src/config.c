@@ -20,6 +20,7 @@
 const char *const cp_functionality_names[] = {"AV", "CAV", "CAVu", "CAVu-LC", NULL};
 const char *const cp_leader_source_names[] = {"ngsim", "csv", NULL};
 const char *const cp_controller_names[] = {"cavplatoon", "sumo-cacc", NULL};
+const char *const cp_traffic_source_names[] = {"fleet", "routes", NULL};
 
 typedef enum key_kind { K_DOUBLE, K_INT, K_U64, K_BOOL, K_ENUM, K_STRING, K_PATH } key_kind;
 
@@ -69,9 +70,18 @@ static const key_def schema[] = {
      "with leader_source = csv: folder of lane<i>.csv speed profiles (t_s,v_mps) [path]"},
     DBL("scenario", "start_pos_m", scenario.start_pos_m, 20, 0, 1e6, 0,
         "lane position of the rearmost vehicle at t = 0 [m] [0, 1e6]"),
+    {"scenario", "humans_change_lanes", K_BOOL, OFF(scenario.humans_change_lanes), 0, 0, 1,
+     0, NULL, NULL, "human drivers keep SUMO's own lane changing (a site with ramps) "
+     "[bool]"},
     {"scenario", "leader_connected", K_BOOL, OFF(scenario.leader_connected), 0, 0, 1, 0,
      NULL, NULL, "lane leaders broadcast V2V messages like a CHV [bool]"},
 
+    {"traffic", "source", K_ENUM, OFF(traffic.source), CP_TRAFFIC_FLEET, 0, 0, 0, NULL,
+     cp_traffic_source_names,
+     "fleet | routes: the corridor column behind lane leaders, or the vehicles of SUMO's "
+     "route files, each made automated (type THV only) or CHV at entry with the shares"},
+    INT("traffic", "max_vehicles", traffic.max_vehicles, 10000, 1, 1000000,
+        "source = routes: most vehicles one run may see [-] [1, 1e6]"),
     INT("traffic", "vehicles", traffic.vehicles, 100, 0, 100000,
         "vehicles behind the lane leaders [-] [0, 100000]"),
     DBL("traffic", "cav_share", traffic.cav_share, 0.1, 0, 1, 0,
@@ -444,8 +454,15 @@ int cp_config_load(cp_config *c, const char *path, cp_diag *d) {
         return cp_diag_set(d, CP_EIO, path, 0, "cannot read: %s", strerror(errno));
     }
     load_ctx x = {.c = c, .path = path, .d = d};
+    errno = 0;
     int rc = ini_parse_file(f, on_ini_key, &x);
+    /* inih stops at the first failed read as if the file had ended, so a folder or an
+    ** unreadable /proc file would load as an empty configuration: check the stream. */
+    int read_errno = ferror(f) ? (errno ? errno : EIO) : 0;
     fclose(f);
+    if (read_errno != 0 && !x.failed) {
+        return cp_diag_set(d, CP_EIO, path, 0, "cannot read: %s", strerror(read_errno));
+    }
     if (rc == 0) {
         return CP_OK;
     }
