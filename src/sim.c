@@ -530,6 +530,13 @@ static int open_sumo(sim *s, cp_diag *d) {
         argv[argc++] = "--precision";
         argv[argc++] = "6";
     }
+    char lcdur[32];
+    if (c->lc.duration_s > 0.0) {
+        /* lane changes become manoeuvres of this length (default: instant, spec 5.2) */
+        snprintf(lcdur, sizeof lcdur, "%.17g", c->lc.duration_s);
+        argv[argc++] = "--lanechange.duration";
+        argv[argc++] = lcdur;
+    }
     if (s->opts->gui) {
         argv[argc++] = "--start";
         argv[argc++] = "true";
