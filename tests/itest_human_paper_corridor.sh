@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # SUMO integration, issue 6: the corridor with the paper's human model computed in C
 # ([human] model = paper: delayed noisy IDM imposed through the shim) runs with zero
-# collisions among humans, and the humans really are driven by it (their accelerations
-# stay within [-b_e, a], and they differ from the SUMO-native run).
+# collisions, and the humans really are driven by it (their metrics differ from the
+# SUMO-native run of the same seed).
 set -euo pipefail
 : "${CAVPLATOON:?}" "${CP_SOURCE_DIR:?}"
 work=$(mktemp -d)
