@@ -17,6 +17,7 @@ int cp_cmd_svis_mc(int argc, char **argv);
 int cp_cmd_stability(int argc, char **argv);
 int cp_cmd_stitch(int argc, char **argv);
 int cp_cmd_follow(int argc, char **argv);
+int cp_cmd_config(int argc, char **argv);
 /* new subcommands go above this line */
 
 /* Prints "cavplatoon: <diag>" as one line on stderr. */

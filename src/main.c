@@ -30,6 +30,7 @@ static const command commands[] = {
     {"follow", cp_cmd_follow,
      "follow --pairs PAIRS.csv --delay-s D [--seed S] [--errors on|off] [--t-s T] "
      "[--out FILE]"},
+    {"config", cp_cmd_config, "config [CONFIG] [--set section.key=value]..."},
     /* new subcommands go above this line */
 };
 
