@@ -206,6 +206,9 @@ static const key_def schema[] = {
     DBL("ngsim", "bridge_jerk_mps3", ngsim.bridge_jerk_mps3, 0.2, 0, 10, LO_OPEN,
         "bridge jerk limit [m/s^3] (0, 10], spec 9"),
 
+    DBL("metrics", "warmup_s", metrics.warmup_s, 0, 0, 1e6, 0,
+        "ticks before this time are not counted in the metrics [s] [0, 1e6], spec 8"),
+
     /* new sections go above this line */
 };
 

@@ -18,6 +18,7 @@
 #include "caccu.h"
 #include "cp_err.h"
 #include "human.h"
+#include "metrics.h"
 #include "lanechange.h"
 #include "powertrain.h"
 #include "svis.h"
@@ -140,6 +141,7 @@ typedef struct cp_config {
     cp_svis_cfg svis;      /* [svis], svis.h */
     cp_lc_params lc;       /* [lc], lanechange.h */
     cp_ngsim_cfg ngsim;    /* [ngsim], stitch.h */
+    cp_metrics_params metrics; /* [metrics], metrics.h */
     /* new sections go above this line */
     /* which keys were set explicitly (by file or --set), indexed like the schema */
     unsigned char set_[128];

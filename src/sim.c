@@ -625,7 +625,7 @@ static int setup(sim *s, cp_diag *d) {
     s->human = cp_human_params_from_cfg(&c->human);
     s->mobil_idm = cp_mobil_idm_make(&s->human.idm, 0.5 * (c->human.t_min_s + c->human.t_max_s),
                                      c->acc.th_s);
-    s->metrics = cp_metrics_defaults();
+    s->metrics = c->metrics;
     s->fuel = cp_fuel_defaults();
     return CP_OK;
 }
