@@ -179,7 +179,33 @@ int sv_time(sv_sim *s, double *t_s) {
     });
 }
 
-int sv_snapshot(sv_sim *s, sv_vehicle *buf, size_t cap, size_t *n, double look_ahead_m) {
+/* Fills v's leader fields from getLeader. */
+static void leader_of(const std::string &id, double min_gap_m, double look_ahead_m,
+                      sv_vehicle *v) {
+    std::pair<std::string, double> ld = lib::Vehicle::getLeader(id, look_ahead_m);
+    /* getLeader reports the gap minus the ego's minGap, and may return a leader beyond the
+    ** requested distance: both are fixed here. */
+    double gap = ld.second + min_gap_m;
+    if (ld.first.empty() || gap > look_ahead_m || copy_id(v->leader, ld.first) != CP_OK) {
+        v->has_leader = 0;
+        v->leader[0] = '\0';
+        v->gap_m = INFINITY;
+    } else {
+        v->has_leader = 1;
+        v->gap_m = gap;
+    }
+}
+
+int sv_leader(sv_sim *s, const char *id, double look_ahead_m, sv_vehicle *v) {
+    return sv_guard(s, [&] {
+        std::string sid(id);
+        leader_of(sid, info_of(s, sid).min_gap_m, look_ahead_m, v);
+        return CP_OK;
+    });
+}
+
+int sv_snapshot(sv_sim *s, sv_vehicle *buf, size_t cap, size_t *n, double look_ahead_m,
+                int with_leaders) {
     return sv_guard(s, [&] {
         std::vector<std::string> ids = lib::Vehicle::getIDList();
         *n = ids.size();
@@ -204,18 +230,12 @@ int sv_snapshot(sv_sim *s, sv_vehicle *buf, size_t cap, size_t *n, double look_a
             v->v_mps = lib::Vehicle::getSpeed(id);
             v->a_mps2 = lib::Vehicle::getAcceleration(id);
             v->length_m = si.length_m;
-            std::pair<std::string, double> ld = lib::Vehicle::getLeader(id, look_ahead_m);
-            /* getLeader reports the gap minus the ego's minGap, and may return a leader
-            ** beyond the requested distance: both are fixed here. */
-            double gap = ld.second + si.min_gap_m;
-            if (ld.first.empty() || gap > look_ahead_m) {
+            if (with_leaders) {
+                leader_of(id, si.min_gap_m, look_ahead_m, v);
+            } else {
                 v->has_leader = 0;
                 v->leader[0] = '\0';
                 v->gap_m = INFINITY;
-            } else {
-                v->has_leader = 1;
-                copy_id(v->leader, ld.first);
-                v->gap_m = gap;
             }
         }
         return ids.size() > cap ? CP_ERANGE : CP_OK;

@@ -87,9 +87,15 @@ int sv_step(sv_sim *s);
 int sv_time(sv_sim *s, double *t_s);
 
 /* Fills buf with up to cap vehicles in the network; *n is how many there are (when *n > cap
-** the call returns CP_ERANGE and the first cap are filled). look_ahead_m bounds the leader
-** search. */
-int sv_snapshot(sv_sim *s, sv_vehicle *buf, size_t cap, size_t *n, double look_ahead_m);
+** the call returns CP_ERANGE and the first cap are filled). With with_leaders, each entry's
+** leader and gap come from SUMO's getLeader, bounded by look_ahead_m; without, they are left
+** empty (has_leader = 0) for the caller to fill, e.g. from a sorted snapshot and sv_leader
+** where that is not enough. */
+int sv_snapshot(sv_sim *s, sv_vehicle *buf, size_t cap, size_t *n, double look_ahead_m,
+                int with_leaders);
+
+/* SUMO's leader of one vehicle within look_ahead_m, with the gap convention above. */
+int sv_leader(sv_sim *s, const char *id, double look_ahead_m, sv_vehicle *v);
 
 /* Ids that departed (entered the network) or arrived (left it) in the last step, into a
 ** caller array of cap ids; *n as in sv_snapshot. */

@@ -413,6 +413,32 @@ static int broadcast(sim *s, double t_state_s, cp_diag *d) {
     return CP_OK;
 }
 
+/* Every vehicle's leader from this tick's neighbour table (sorted by lane index and
+** position): the next vehicle of the same lane, when it is on the same lane id (on another
+** edge with the same index it is not comparable). A lane's front vehicle, whose leader may
+** be on the next edge, asks SUMO (sv_leader): a handful of calls per tick instead of one
+** per vehicle. The gap is the same bumper-to-bumper gap getLeader gives. */
+static int leaders_from_table(sim *s, cp_diag *d) {
+    double range = s->cfg->sensors.radar_max_range_m;
+    for (size_t k = 0; k < s->nnb; k++) {
+        sv_vehicle *me = &s->snap[s->v[s->nb[k].id].snap];
+        const cp_nb_entry *next = k + 1 < s->nnb ? &s->nb[k + 1] : NULL;
+        const sv_vehicle *ld = next != NULL ? &s->snap[s->v[next->id].snap] : NULL;
+        if (ld != NULL && next->lane == s->nb[k].lane && strcmp(ld->lane, me->lane) == 0) {
+            double gap = ld->lane_pos_m - ld->length_m - me->lane_pos_m;
+            me->has_leader = gap <= range;
+            me->gap_m = me->has_leader ? gap : INFINITY;
+            snprintf(me->leader, sizeof me->leader, "%s", me->has_leader ? ld->id : "");
+            continue;
+        }
+        int rc = sv_leader(s->sumo, me->id, range, me);
+        if (rc != CP_OK) {
+            return sumo_fail(s, rc, "leader", d);
+        }
+    }
+    return CP_OK;
+}
+
 /* Spec 10 step 6: the metrics of every vehicle present, from the
 ** snapshot's true states. The acceleration is SUMO's over the step that led to this state. */
 static void record_metrics(sim *s, double t_state_s) {
@@ -443,7 +469,11 @@ static int tick(sim *s, double t_s, cp_diag *d) {
     const cp_config *c = s->cfg;
     size_t n = 0;
     double t0 = c->run.profile ? now_s() : 0.0;
-    int rc = sv_snapshot(s->sumo, s->snap, s->snap_cap, &n, c->sensors.radar_max_range_m);
+    /* Leaders from the sorted snapshot (leaders_from_table) unless lane changes are
+    ** manoeuvres: then a vehicle may sit on two lanes, which only getLeader knows. */
+    int sumo_leaders = c->lc.duration_s > 0.0;
+    int rc = sv_snapshot(s->sumo, s->snap, s->snap_cap, &n, c->sensors.radar_max_range_m,
+                         sumo_leaders);
     if (rc != CP_OK) {
         return sumo_fail(s, rc, "snapshot", d);
     }
@@ -457,10 +487,13 @@ static int tick(sim *s, double t_s, cp_diag *d) {
             s->v[idx].snap = (int)i;
         }
     }
+    sim_lc_table(s);
+    if (!sumo_leaders && (rc = leaders_from_table(s, d)) != CP_OK) {
+        return rc;
+    }
     if ((rc = broadcast(s, t_s - c->run.step_s, d)) != CP_OK) {
         return rc;
     }
-    sim_lc_table(s);
     double t1 = s->cfg->run.profile ? now_s() : 0.0;
     for (int i = 0; i < s->nv; i++) {
         veh *v = &s->v[i];
