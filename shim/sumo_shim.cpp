@@ -260,6 +260,19 @@ int sv_pending(sv_sim *s, char (*ids)[SV_ID_MAX], size_t cap, size_t *n) {
     return sv_guard(s, [&] { return copy_ids(lib::Simulation::getPendingVehicles(), ids, cap, n); });
 }
 
+int sv_teleported(sv_sim *s, char (*ids)[SV_ID_MAX], size_t cap, size_t *n) {
+    return sv_guard(s, [&] {
+        return copy_ids(lib::Simulation::getStartingTeleportIDList(), ids, cap, n);
+    });
+}
+
+int sv_remove(sv_sim *s, const char *id) {
+    return sv_guard(s, [&] {
+        lib::Vehicle::remove(id);
+        return CP_OK;
+    });
+}
+
 int sv_collisions(sv_sim *s, sv_collision *buf, size_t cap, size_t *n) {
     return sv_guard(s, [&] {
         std::vector<libsumo::TraCICollision> cs = lib::Simulation::getCollisions();

@@ -105,6 +105,12 @@ int sv_arrived(sv_sim *s, char (*ids)[SV_ID_MAX], size_t cap, size_t *n);
 /* Ids that SUMO still holds back (insertion refused so far); *n as in sv_snapshot. */
 int sv_pending(sv_sim *s, char (*ids)[SV_ID_MAX], size_t cap, size_t *n);
 
+/* Ids that SUMO started to teleport in the last step; *n as in sv_snapshot. */
+int sv_teleported(sv_sim *s, char (*ids)[SV_ID_MAX], size_t cap, size_t *n);
+
+/* Removes a vehicle from the simulation (it then arrives, like a vehicle that left). */
+int sv_remove(sv_sim *s, const char *id);
+
 /* Collisions SUMO detected in the last step; *n as in sv_snapshot. */
 int sv_collisions(sv_sim *s, sv_collision *buf, size_t cap, size_t *n);
 

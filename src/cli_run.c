@@ -16,6 +16,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "cli.h"
@@ -56,9 +57,22 @@ static void on_signal(int sig) {
     cp_sim_stop_requested = 1;
 }
 
-static json_t *summary_json(const cp_config *c, const cp_run_result *r) {
+static volatile pid_t g_child = 0;
+
+/* Parent: SIGINT and SIGTERM go to the run, which stops cleanly at its next tick. */
+static void forward_signal(int sig) {
+    if (g_child > 0) {
+        kill(g_child, sig);
+    }
+}
+
+static int run_child(const cp_config *cfg_in, int trace, int gui, const char *partial,
+                     const char *final_dir, const char *old);
+
+static json_t *summary_json(const cp_config *c, const cp_run_result *r, int interrupted) {
     json_t *j = json_object();
-    json_object_set_new(j, "status", json_string("complete"));
+    /* an interrupted run is kept, marked so: its FCD and summary cover the time it ran */
+    json_object_set_new(j, "status", json_string(interrupted ? "interrupted" : "complete"));
     json_object_set_new(j, "seed", json_integer((json_int_t)c->traffic.seed));
     json_object_set_new(j, "sumo_seed", json_integer((json_int_t)r->sumo_seed));
     json_object_set_new(j, "sumo_version", json_string(r->sumo_version));
@@ -239,11 +253,69 @@ int cp_cmd_run(int argc, char **argv) {
         return CP_EXIT_USAGE;
     }
 
+    /* The run happens in a child process: SUMO stops a broken simulation with abort()
+    ** (its assertions are compiled in), which no C++ handler can catch. The parent then
+    ** still removes the partial folder and says what happened in one line. */
+    fflush(stdout);
+    fflush(stderr);
+    pid_t pid = fork();
+    if (pid == 0) {
+        struct sigaction sa;
+        memset(&sa, 0, sizeof sa);
+        sa.sa_handler = on_signal;
+        sigaction(SIGINT, &sa, NULL);
+        sigaction(SIGTERM, &sa, NULL);
+        exit(run_child(&cfg, trace, gui, partial, final_dir, old));
+    }
+    if (pid < 0) {
+        rm_tree(partial);
+        fprintf(stderr, "cavplatoon: cannot start the run: %s\n", strerror(errno));
+        return CP_EXIT_RUNTIME;
+    }
+    g_child = pid;
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
+    sa.sa_handler = forward_signal;
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0) {
+        if (errno != EINTR) {
+            fprintf(stderr, "cavplatoon: lost the run: %s\n", strerror(errno));
+            return CP_EXIT_RUNTIME;
+        }
+    }
+    if (WIFEXITED(status)) {
+        return WEXITSTATUS(status);
+    }
+    char last[512] = "";
+    char console[4300];
+    snprintf(console, sizeof console, "%s/sumo-console.log", partial);
+    FILE *cf = fopen(console, "r");
+    if (cf != NULL) {
+        char line[512];
+        while (fgets(line, sizeof line, cf) != NULL) {
+            if (line[0] != '\n') {
+                snprintf(last, sizeof last, "%s", line);
+            }
+        }
+        fclose(cf);
+        last[strcspn(last, "\n")] = '\0';
+    }
+    rm_tree(partial);
+    fprintf(stderr, "cavplatoon: the run died of signal %d (%s)%s%s\n", WTERMSIG(status),
+            strsignal(WTERMSIG(status)), last[0] ? ": " : "", last);
+    return CP_EXIT_RUNTIME;
+}
+
+/* The run itself, in the child process: writes everything into `partial` and renames it
+** to final_dir when done. Returns the exit status. */
+static int run_child(const cp_config *cfg_in, int trace, int gui, const char *partial,
+                     const char *final_dir, const char *old) {
+    cp_config cfg = *cfg_in;
+    cp_diag d;
+    cp_diag_clear(&d);
+    int rc = CP_OK;
 
     char path[8192];
     snprintf(path, sizeof path, "%s/config.ini", partial);
@@ -266,13 +338,16 @@ int cp_cmd_run(int argc, char **argv) {
     cp_sim_opts so = {.out_dir = partial, .gui = gui, .trace = trace_f};
     cp_run_result res;
     /* SUMO prints its warnings (emergency braking, ...) on stderr as well as into
-    ** DIR/sumo.log; a headless run keeps the console for its own summary or error line. */
+    ** DIR/sumo.log; a headless run keeps the console for its own summary or error line and
+    ** sends SUMO's console output to DIR/sumo-console.log (where a SUMO abort leaves its
+    ** last words for the parent to report). */
     fflush(stderr);
+    snprintf(path, sizeof path, "%s/sumo-console.log", partial);
     int saved_stderr = gui ? -1 : dup(2);
-    int devnull = saved_stderr >= 0 ? open("/dev/null", O_WRONLY) : -1;
-    if (devnull >= 0) {
-        dup2(devnull, 2);
-        close(devnull);
+    int console = saved_stderr >= 0 ? open(path, O_WRONLY | O_CREAT | O_TRUNC, 0666) : -1;
+    if (console >= 0) {
+        dup2(console, 2);
+        close(console);
     }
     rc = cp_sim_run(&cfg, &so, &res, &d);
     if (saved_stderr >= 0) {
@@ -283,11 +358,12 @@ int cp_cmd_run(int argc, char **argv) {
     if (trace_f != NULL && fclose(trace_f) != 0 && rc == CP_OK) {
         rc = cp_diag_set(&d, CP_EIO, "trace_automated.csv", 0, "cannot write");
     }
-    if (rc != CP_OK) {
+    int interrupted = rc == CP_EINTR;
+    if (rc != CP_OK && !interrupted) {
         json_decref(res.details);
         goto fail;
     }
-    json_t *j = summary_json(&cfg, &res);
+    json_t *j = summary_json(&cfg, &res, interrupted);
     json_decref(res.details);
     snprintf(path, sizeof path, "%s/summary.json", partial);
     int jrc = json_dump_file(j, path, JSON_INDENT(2) | JSON_PRESERVE_ORDER |
@@ -312,6 +388,11 @@ int cp_cmd_run(int argc, char **argv) {
     }
     if (had_old) {
         rm_tree(old);
+    }
+    if (interrupted) {
+        fprintf(stderr, "cavplatoon: %s; %s holds the incomplete run (status \"interrupted\")\n",
+                d.msg, final_dir);
+        return CP_EXIT_INTERRUPTED;
     }
     print_table(&cfg, &res, final_dir);
     return CP_EXIT_OK;

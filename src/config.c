@@ -70,6 +70,9 @@ static const key_def schema[] = {
      "with leader_source = csv: folder of lane<i>.csv speed profiles (t_s,v_mps) [path]"},
     DBL("scenario", "start_pos_m", scenario.start_pos_m, 20, 0, 1e6, 0,
         "lane position of the rearmost vehicle at t = 0 [m] [0, 1e6]"),
+    {"scenario", "sumo_args", K_STRING, OFF(scenario.sumo_args), 0, 0, 0, 0, "none", NULL,
+     "extra SUMO options, space-separated, e.g. --collision.action teleport; none for "
+     "none [-]"},
     {"scenario", "humans_change_lanes", K_BOOL, OFF(scenario.humans_change_lanes), 0, 0, 1,
      0, NULL, NULL, "human drivers keep SUMO's own lane changing (a site with ramps) "
      "[bool]"},
@@ -208,6 +211,11 @@ static const key_def schema[] = {
 
     DBL("metrics", "warmup_s", metrics.warmup_s, 0, 0, 1e6, 0,
         "ticks before this time are not counted in the metrics [s] [0, 1e6], spec 8"),
+
+    {"faults", "remove_id", K_STRING, OFF(faults.remove_id), 0, 0, 0, 0, "none", NULL,
+     "fault injection: a vehicle SUMO removes mid-run, none for none [-]"},
+    DBL("faults", "remove_at_s", faults.remove_at_s, 0, 0, 1e6, 0,
+        "fault injection: when that vehicle is removed [s] [0, 1e6]"),
 
     /* new sections go above this line */
 };

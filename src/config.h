@@ -60,6 +60,7 @@ typedef struct cp_scenario_cfg {
     double start_pos_m;                      /* lane position of the last vehicle [m] */
     int leader_connected;                    /* lane leaders broadcast V2V [bool] */
     int humans_change_lanes;                 /* humans keep SUMO's lane changing [bool] */
+    char sumo_args[CP_CFG_STR_MAX];          /* extra SUMO options, space-separated [-] */
 } cp_scenario_cfg;
 
 /* Where the vehicles come from. */
@@ -127,6 +128,12 @@ typedef struct cp_ngsim_cfg {
     double bridge_jerk_mps3; /* bridge |jerk| limit [m/s^3] (0, 10], paper: 0.2 */
 } cp_ngsim_cfg;
 
+/* Fault injection, for testing how a run copes (issue 11). */
+typedef struct cp_faults_cfg {
+    char remove_id[CP_CFG_STR_MAX]; /* a vehicle to remove from SUMO mid-run, "" none [-] */
+    double remove_at_s;             /* when [s] */
+} cp_faults_cfg;
+
 typedef struct cp_config {
     cp_run_cfg run;
     cp_scenario_cfg scenario;
@@ -142,6 +149,7 @@ typedef struct cp_config {
     cp_lc_params lc;       /* [lc], lanechange.h */
     cp_ngsim_cfg ngsim;    /* [ngsim], stitch.h */
     cp_metrics_params metrics; /* [metrics], metrics.h */
+    cp_faults_cfg faults;      /* [faults] */
     /* new sections go above this line */
     /* which keys were set explicitly (by file or --set), indexed like the schema */
     unsigned char set_[128];

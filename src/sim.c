@@ -336,6 +336,17 @@ static void record_collision(sim *s, const sv_collision *c, double t_s) {
     json_array_append_new(s->collisions, e);
 }
 
+/* Appends {"t_s", "id"} to a JSON event list (teleports, removals), at most 1000. */
+static void record_event(json_t *list, const char *id, double t_s) {
+    if (json_array_size(list) >= 1000) {
+        return;
+    }
+    json_t *e = json_object();
+    json_object_set_new(e, "t_s", json_real(t_s));
+    json_object_set_new(e, "id", json_string(id));
+    json_array_append_new(list, e);
+}
+
 /* Reads departures, arrivals and collisions after a step. */
 static int after_step(sim *s, double t_s, cp_diag *d) {
     size_t n = 0;
@@ -361,6 +372,24 @@ static int after_step(sim *s, double t_s, cp_diag *d) {
         int idx = cp_idmap_get(&s->ids, s->idbuf[i]);
         if (idx >= 0) {
             s->v[idx].state = VEH_GONE;
+        }
+    }
+    rc = sv_teleported(s->sumo, s->idbuf, s->idbuf_cap, &n);
+    if (rc != CP_OK && rc != CP_ERANGE) {
+        return sumo_fail(s, rc, "teleport list", d);
+    }
+    for (size_t i = 0; i < n && i < s->idbuf_cap; i++) {
+        record_event(s->teleports, s->idbuf[i], t_s - s->cfg->run.step_s);
+    }
+    const cp_faults_cfg *fc = &s->cfg->faults;
+    if (strcmp(fc->remove_id, "none") != 0 && !s->removed && t_s >= fc->remove_at_s) {
+        int idx = cp_idmap_get(&s->ids, fc->remove_id);
+        s->removed = 1;
+        if (idx >= 0 && s->v[idx].state == VEH_DRIVING) {
+            if ((rc = sv_remove(s->sumo, fc->remove_id)) != CP_OK) {
+                return sumo_fail(s, rc, "remove", d);
+            }
+            record_event(s->removals, fc->remove_id, t_s);
         }
     }
     rc = sv_collisions(s->sumo, s->coll, s->coll_cap, &n);
@@ -542,7 +571,7 @@ static int open_sumo(sim *s, cp_diag *d) {
     snprintf(step, sizeof step, "%.17g", c->run.step_s);
     snprintf(fcd, sizeof fcd, "%s/fcd.xml", s->opts->out_dir);
     snprintf(log, sizeof log, "%s/sumo.log", s->opts->out_dir);
-    const char *argv[32];
+    const char *argv[64];
     int argc = 0;
     argv[argc++] = s->opts->gui ? "sumo-gui" : "sumo";
     argv[argc++] = "-c";
@@ -562,6 +591,13 @@ static int open_sumo(sim *s, cp_diag *d) {
         argv[argc++] = "ctrl,ctrl_id,svis_front,svis_second,svis_left,svis_right";
         argv[argc++] = "--precision";
         argv[argc++] = "6";
+    }
+    /* scenario.sumo_args: split on spaces into a copy the argv points into */
+    char extra[CP_CFG_STR_MAX];
+    snprintf(extra, sizeof extra, "%s", strcmp(c->scenario.sumo_args, "none") == 0
+                                          ? "" : c->scenario.sumo_args);
+    for (char *tok = strtok(extra, " "); tok != NULL && argc < 56; tok = strtok(NULL, " ")) {
+        argv[argc++] = tok;
     }
     char lcdur[32];
     if (c->lc.duration_s > 0.0) {
@@ -608,6 +644,8 @@ static void sim_free(sim *s) {
     free(s->nb);
     free(s->nb_of);
     json_decref(s->collisions);
+    json_decref(s->teleports);
+    json_decref(s->removals);
     cp_idmap_free(&s->ids);
 }
 
@@ -652,7 +690,9 @@ static int setup(sim *s, cp_diag *d) {
         return cp_diag_set(d, CP_EIO, path, 0, "cannot write");
     }
     s->collisions = json_array();
-    if (s->collisions == NULL) {
+    s->teleports = json_array();
+    s->removals = json_array();
+    if (s->collisions == NULL || s->teleports == NULL || s->removals == NULL) {
         return cp_diag_set(d, CP_ENOMEM, NULL, 0, "out of memory");
     }
     s->human = cp_human_params_from_cfg(&c->human);
@@ -797,6 +837,9 @@ static int report(sim *s, cp_diag *d) {
     json_decref(lc);
     json_object_set_new(j, "collision_pairs", json_integer((json_int_t)json_array_size(s->collisions)));
     json_object_set_new(j, "collision_events", json_incref(s->collisions));
+    json_object_set_new(j, "teleports", json_integer((json_int_t)json_array_size(s->teleports)));
+    json_object_set_new(j, "teleport_events", json_incref(s->teleports));
+    json_object_set_new(j, "removed_vehicles", json_incref(s->removals));
 
     cp_metrics_vehicle *mv = malloc((size_t)s->nv * sizeof *mv);
     const char **ids_v = malloc((size_t)s->nv * sizeof *ids_v);
@@ -863,7 +906,12 @@ int cp_sim_run(const cp_config *cfg, const cp_sim_opts *o, cp_run_result *r, cp_
     /* the first step inserts the fleet; the controller acts from the second on */
     for (long k = 0; k < steps; k++) {
         if (cp_sim_stop_requested) {
+            r->sim_time_s = t;
             rc = cp_diag_set(d, CP_EINTR, NULL, 0, "interrupted at t = %.1f s", t);
+            int rrc = report(&s, d); /* what happened so far, for the summary */
+            if (rrc != CP_OK) {
+                rc = rrc;
+            }
             goto done;
         }
         if (k > 0 && (rc = tick(&s, t, d)) != CP_OK) {
@@ -884,11 +932,13 @@ int cp_sim_run(const cp_config *cfg, const cp_sim_opts *o, cp_run_result *r, cp_
         r->steps = k + 1;
     }
     r->sim_time_s = t;
-    for (int i = 0; i < s.nv; i++) {
-        if (s.v[i].state == VEH_PENDING && s.v[i].kind != CP_KIND_NONE) {
-            r->insertion_refused++;
-        }
+    /* vehicles SUMO still holds back: refused insertions (ours or from route files) */
+    size_t pending = 0;
+    if ((rc = sv_pending(s.sumo, s.idbuf, s.idbuf_cap, &pending)) != CP_OK && rc != CP_ERANGE) {
+        rc = sumo_fail(&s, rc, "pending vehicles", d);
+        goto done;
     }
+    r->insertion_refused = (int)pending;
     rc = report(&s, d);
 done:
     for (int i = 0; i < s.nv; i++) {

@@ -97,6 +97,9 @@ typedef struct sim {
     cp_metrics_params metrics;
     cp_fuel_params fuel;
     json_t *collisions; /* unique (collider, victim) pairs: first time, lane, position */
+    json_t *teleports;  /* SUMO's teleports: time and vehicle */
+    json_t *removals;   /* vehicles removed by [faults] */
+    int removed;        /* the [faults] removal was done */
     cp_nb_entry *nb;    /* this tick's vehicles sorted by (lane, position) */
     size_t nnb;
     int *nb_of;         /* vehicle index -> position in nb, -1 when absent */
