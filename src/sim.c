@@ -165,8 +165,11 @@ static int register_entry(sim *s, const char *id, cp_diag *d) {
     if (init_vehicle(s, i, d) != CP_OK) {
         return -1;
     }
+    /* a ramp vehicle keeps its ramp model (the site's THV_RAMP / CHV_RAMP types) */
+    int ramp = strcmp(type, "THV_RAMP") == 0;
+    v->ramp = ramp;
     const char *new_type = v->kind == CP_KIND_AUTO ? kind_type(s, v->kind)
-                           : v->kind == CP_KIND_CHV ? "CHV"
+                           : v->kind == CP_KIND_CHV ? (ramp ? "CHV_RAMP" : "CHV")
                                                     : NULL;
     if (new_type != NULL && (rc = sv_set_type(s->sumo, id, new_type)) != CP_OK) {
         sumo_fail(s, rc, "set type", d);

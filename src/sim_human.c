@@ -9,6 +9,8 @@
 ** identical), made whenever the leader's connectivity changes; the driver's own headway is
 ** set again after each switch, since setType replaces the vehicle-specific type. What the
 ** switch does to EIDM's internal Wiener state is SUMO's business (not verified, spec 6.6).
+** A site's ramp CHV keeps its CHV_RAMP type (IDM: SUMO's EIDM fails at lane ends, see
+** sumo_scenarios/us101_site/vtypes.add.xml).
 **
 ** [human] model = paper: the paper's delayed noisy IDM (human.h: 0.9 s dead time, TTC
 ** emergency braking, Wiener estimation errors) computed here and imposed through the shim
@@ -53,7 +55,7 @@ int sim_human_tick(sim *s, veh *v) {
     int li = leader_of(s, v);
     int exact = v->kind == CP_KIND_CHV && li >= 0 && s->v[li].connected;
     if (!is_paper(s)) {
-        if (v->kind != CP_KIND_CHV || exact == v->exact) {
+        if (v->kind != CP_KIND_CHV || v->ramp || exact == v->exact) {
             return CP_OK;
         }
         v->exact = exact;

@@ -58,6 +58,7 @@ typedef struct veh {
     cp_human_state human;      /* humans, [human] model = paper */
     cp_rng human_rng;          /* their estimation errors (CP_RNG_HUMAN) */
     int exact;                 /* CHV, model = sumo: currently of type CHV_EXACT */
+    int ramp;                  /* a ramp vehicle of a site (keeps its ramp type) */
     cp_lc_state lc;            /* CAVu-LC */
     int last_lane;             /* lane index at the previous tick, -1 before the first */
     int lane_changes;          /* lane changes carried out */

@@ -1,12 +1,17 @@
 #!/usr/bin/env bash
-# The committed corridor network is what build-net.sh makes from the plain XML.
+# The committed networks (the corridor and the US-101 site) are what their build-net.sh
+# makes from the plain XML.
 set -euo pipefail
 : "${CP_SOURCE_DIR:?}"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-dir="$CP_SOURCE_DIR/sumo_scenarios/us101"
-"$dir/build-net.sh" "$work/net.xml"
 strip() { sed -e '/<!-- generated on/,/-->/d' "$1"; }
-cmp <(strip "$dir/corridor.net.xml") <(strip "$work/net.xml") ||
-    { echo "corridor.net.xml is stale: run sumo_scenarios/us101/build-net.sh"; exit 1; }
-echo "network regenerates identically"
+check() { # scenario folder, committed net file
+    local dir="$CP_SOURCE_DIR/sumo_scenarios/$1"
+    "$dir/build-net.sh" "$work/$1.net.xml"
+    cmp <(strip "$dir/$2") <(strip "$work/$1.net.xml") ||
+        { echo "$2 is stale: run sumo_scenarios/$1/build-net.sh"; exit 1; }
+    echo "$2: network regenerates identically"
+}
+check us101 corridor.net.xml
+check us101_site site.net.xml
