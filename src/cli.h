@@ -20,6 +20,18 @@ int cp_cmd_follow(int argc, char **argv);
 int cp_cmd_config(int argc, char **argv);
 /* new subcommands go above this line */
 
+/* One "--name VALUE" option of a subcommand: where its value goes. */
+typedef struct cp_cli_opt {
+    const char *name;   /* e.g. "--seed" */
+    const char **value; /* set to the argument that follows it */
+} cp_cli_opt;
+
+/* Parses argv[1 .. argc-1] as "--name VALUE" options of subcommand `name` into opts[0 .. n-1].
+** Returns 0 when parsed, 1 after printing usage for --help / -h (exit 0), or
+** CP_EXIT_USAGE after printing one error line and the usage. */
+int cp_cli_parse_opts(int argc, char **argv, const cp_cli_opt *opts, int n,
+                      const char *name, const char *usage);
+
 /* Prints "cavplatoon: <diag>" as one line on stderr. */
 void cp_cli_error(const cp_diag *d);
 

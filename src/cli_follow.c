@@ -292,34 +292,18 @@ static void follow_pair(FILE *out, const follow_row *rows, size_t n,
 int cp_cmd_follow(int argc, char **argv) {
     const char *pairs_path = NULL, *delay_text = NULL, *seed_text = NULL;
     const char *errors_text = NULL, *t_text = NULL, *out_path = NULL;
-    for (int i = 1; i < argc; i++) {
-        const char **slot = NULL;
-        if (strcmp(argv[i], "--pairs") == 0) {
-            slot = &pairs_path;
-        } else if (strcmp(argv[i], "--delay-s") == 0) {
-            slot = &delay_text;
-        } else if (strcmp(argv[i], "--seed") == 0) {
-            slot = &seed_text;
-        } else if (strcmp(argv[i], "--errors") == 0) {
-            slot = &errors_text;
-        } else if (strcmp(argv[i], "--t-s") == 0) {
-            slot = &t_text;
-        } else if (strcmp(argv[i], "--out") == 0) {
-            slot = &out_path;
-        } else if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            printf("%s\n", USAGE);
-            return CP_EXIT_OK;
-        } else {
-            char why[300];
-            snprintf(why, sizeof why, "unknown argument '%.200s'", argv[i]);
-            return usage_error(why);
-        }
-        if (i + 1 >= argc) {
-            char why[300];
-            snprintf(why, sizeof why, "%.200s needs a value", argv[i]);
-            return usage_error(why);
-        }
-        *slot = argv[++i];
+    const cp_cli_opt opts[] = {
+        {"--pairs", &pairs_path},
+        {"--delay-s", &delay_text},
+        {"--seed", &seed_text},
+        {"--errors", &errors_text},
+        {"--t-s", &t_text},
+        {"--out", &out_path},
+    };
+    int prc = cp_cli_parse_opts(argc, argv, opts, (int)(sizeof opts / sizeof opts[0]),
+                                "follow", USAGE);
+    if (prc != 0) {
+        return prc == 1 ? CP_EXIT_OK : prc;
     }
     if (pairs_path == NULL || delay_text == NULL) {
         return usage_error("--pairs and --delay-s are required");

@@ -97,34 +97,18 @@ static int write_segments(const char *dir, const cp_stitch_result *res, int lane
 int cp_cmd_stitch(int argc, char **argv) {
     const char *seed_text = NULL, *out_dir = NULL, *data_path = NULL, *config_path = NULL;
     const char *lanes_text = NULL, *duration_text = NULL;
-    for (int i = 1; i < argc; i++) {
-        const char **slot = NULL;
-        if (strcmp(argv[i], "--seed") == 0) {
-            slot = &seed_text;
-        } else if (strcmp(argv[i], "--lanes") == 0) {
-            slot = &lanes_text;
-        } else if (strcmp(argv[i], "--duration-s") == 0) {
-            slot = &duration_text;
-        } else if (strcmp(argv[i], "--data") == 0) {
-            slot = &data_path;
-        } else if (strcmp(argv[i], "--config") == 0) {
-            slot = &config_path;
-        } else if (strcmp(argv[i], "--out") == 0) {
-            slot = &out_dir;
-        } else if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            printf("%s\n", USAGE);
-            return CP_EXIT_OK;
-        } else {
-            char why[300];
-            snprintf(why, sizeof why, "unknown argument '%.200s'", argv[i]);
-            return usage_error(why);
-        }
-        if (i + 1 >= argc) {
-            char why[300];
-            snprintf(why, sizeof why, "%.200s needs a value", argv[i]);
-            return usage_error(why);
-        }
-        *slot = argv[++i];
+    const cp_cli_opt opts[] = {
+        {"--seed", &seed_text},
+        {"--lanes", &lanes_text},
+        {"--duration-s", &duration_text},
+        {"--data", &data_path},
+        {"--config", &config_path},
+        {"--out", &out_dir},
+    };
+    int prc = cp_cli_parse_opts(argc, argv, opts, (int)(sizeof opts / sizeof opts[0]),
+                                "stitch", USAGE);
+    if (prc != 0) {
+        return prc == 1 ? CP_EXIT_OK : prc;
     }
     if (seed_text == NULL || out_dir == NULL) {
         return usage_error("--seed and --out are required");

@@ -47,6 +47,29 @@ void cp_cli_error(const cp_diag *d) {
     fprintf(stderr, "cavplatoon: %s\n", line);
 }
 
+int cp_cli_parse_opts(int argc, char **argv, const cp_cli_opt *opts, int n,
+                      const char *name, const char *usage) {
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            printf("%s\n", usage);
+            return 1;
+        }
+        const cp_cli_opt *o = NULL;
+        for (int k = 0; k < n && o == NULL; k++) {
+            if (strcmp(argv[i], opts[k].name) == 0) {
+                o = &opts[k];
+            }
+        }
+        if (o == NULL || i + 1 >= argc) {
+            fprintf(stderr, "cavplatoon: %s: %s '%.200s'\n%s\n", name,
+                    o == NULL ? "unknown argument" : "no value for", argv[i], usage);
+            return CP_EXIT_USAGE;
+        }
+        *o->value = argv[++i];
+    }
+    return 0;
+}
+
 int cp_cli_exit_code(int status) {
     switch (status) {
     case CP_OK:
