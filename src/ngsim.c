@@ -2,6 +2,7 @@
 #include "ngsim.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -130,6 +131,14 @@ int cp_ngsim_load(cp_ngsim_data *data, const char *path, cp_diag *d) {
             rc = cp_diag_set(d, CP_EINVAL, path, line, "field %d (%s) is missing or not a "
                              "finite number; expected %d comma-separated numbers", bad + 1,
                              names[bad], N_FIELDS);
+            goto fail;
+        }
+        /* Range first: converting a double outside int's range is undefined behaviour
+        ** (found by tests/fuzz/fuzz_ngsim.c). */
+        if (!(x[0] >= (double)INT_MIN && x[0] <= (double)INT_MAX) ||
+            !(x[1] >= 1.0 && x[1] <= (double)CP_NGSIM_LANES)) {
+            rc = cp_diag_set(d, CP_EINVAL, path, line, "vehicle_id must be an integer and "
+                             "ngsim_lane one of 1..%d", CP_NGSIM_LANES);
             goto fail;
         }
         int id = (int)x[0], lane = (int)x[1];

@@ -20,7 +20,10 @@ mkdir "$work/corpus" "$work/artifacts"
 export TMPDIR="$work"
 
 # 1. regressions (and the seeds): each input run once; libFuzzer exits non-zero on a finding
-mapfile -t inputs < <(find "$seed" "$regress" -type f ! -name '.*' | sort)
+# (git keeps no empty folder: a reader without regressions yet has no regress/<reader>/)
+dirs=("$seed")
+[ ! -d "$regress" ] || dirs+=("$regress")
+mapfile -t inputs < <(find "${dirs[@]}" -type f ! -name '.*' | sort)
 if ! "$bin" -artifact_prefix="$work/artifacts/" "${inputs[@]}" >"$work/regress.log" 2>&1; then
     keep=1
     tail -40 "$work/regress.log"
@@ -29,8 +32,10 @@ if ! "$bin" -artifact_prefix="$work/artifacts/" "${inputs[@]}" >"$work/regress.l
 fi
 echo "run-fuzz: $reader: ${#inputs[@]} seed and regression inputs ran clean"
 
-# 2. bounded fuzzing
-if ! "$bin" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=4096 \
+# 2. bounded fuzzing, with the reader's dictionary of header, key and enum tokens
+dict=()
+[ ! -f "$CP_SOURCE_DIR/tests/fuzz/$reader.dict" ] || dict=(-dict="$CP_SOURCE_DIR/tests/fuzz/$reader.dict")
+if ! "$bin" "${dict[@]}" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=4096 \
         -print_final_stats=1 -artifact_prefix="$work/artifacts/" \
         "$work/corpus" "$seed" >"$work/fuzz.log" 2>&1; then
     keep=1

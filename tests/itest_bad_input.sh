@@ -1,0 +1,160 @@
+#!/usr/bin/env bash
+# Bad input, one check per class (issue 11 item 4), beyond tests/itest_bad_config.sh (which
+# covers an unknown section, an unknown key, a wrong type, a value out of range, a bad enum,
+# a missing profile folder and a bad --set value). Every check: the documented non-zero
+# exit status (docs/EXIT-STATUS.md), exactly one line on stderr naming the input (file:line
+# where there is a line) and why, and no output that looks complete.
+#
+# Unreadable files: CI runs as root and root reads a chmod 000 file, so "unreadable" is
+# made with a folder given as the file (read fails with EISDIR) and /proc/self/mem (read
+# at offset 0 fails with EIO), which fail for root too.
+set -euo pipefail
+: "${CAVPLATOON:?}" "${CP_SOURCE_DIR:?}"
+export SUMO_HOME=${SUMO_HOME:-/usr/share/sumo}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+fail() { echo "FAIL $*"; [ ! -f "$work/e" ] || { echo "--- stderr:"; cat "$work/e"; }; exit 1; }
+
+# expect NAME STATUS TEXT CMD...: CMD exits with STATUS and prints one stderr line with TEXT.
+expect() {
+    local name=$1 want=$2 text=$3
+    shift 3
+    set +e
+    "$@" >"$work/o" 2>"$work/e"
+    local rc=$?
+    set -e
+    [ "$rc" -eq "$want" ] || fail "$name: exit $rc, expected $want"
+    [ "$(wc -l <"$work/e")" -eq 1 ] || fail "$name: stderr is not one line"
+    grep -qF -- "$text" "$work/e" || fail "$name: stderr lacks '$text'"
+    echo "$name: exit $rc: $(cat "$work/e")"
+}
+# no_output NAME DIR: neither DIR nor a DIR.partial-* folder is left.
+no_output() {
+    if ls -d "$1"* >/dev/null 2>&1; then fail "$2: output left: $(ls -d "$1"*)"; fi
+}
+run_cli() { # run_cli NAME STATUS TEXT CONFIG [ARGS...]: cavplatoon run into out-NAME
+    local name=$1 want=$2 text=$3 cfg=$4
+    shift 4
+    expect "$name" "$want" "$text" "$CAVPLATOON" run "$cfg" --out "$work/out-$name" \
+        --set run.duration_s=5 --set run.fcd=false "$@"
+    no_output "$work/out-$name" "$name"
+}
+
+# ---- configurations -------------------------------------------------------------------
+run_cli cfg-missing 2 "$work/none.ini: cannot read: No such file or directory" \
+    "$work/none.ini"
+mkdir "$work/folder.ini"
+run_cli cfg-folder 2 "$work/folder.ini: cannot read: Is a directory" "$work/folder.ini"
+run_cli cfg-unreadable 2 "/proc/self/mem: cannot read: Input/output error" /proc/self/mem
+printf '[run]\nduration_s = 10\nthis is not ini\n' >"$work/noini.ini"
+run_cli cfg-syntax 2 "$work/noini.ini:3: not an INI line" "$work/noini.ini"
+printf '[run]\nduration_s = 10\n\n[run]\nduration_s = 20\n' >"$work/twice.ini"
+run_cli cfg-duplicate 2 "$work/twice.ini:5: run.duration_s is set twice" "$work/twice.ini"
+printf 'seed = 3\n[traffic]\n' >"$work/nosection.ini"
+run_cli cfg-no-section 2 "$work/nosection.ini:1: key 'seed' is outside any [section]" \
+    "$work/nosection.ini"
+printf '[traffic]\ncav_share = 0.7\nchv_share = 0.5\n' >"$work/shares.ini"
+run_cli cfg-cross-key 2 "cav_share + traffic.chv_share = 1.2 exceeds 1" "$work/shares.ini"
+run_cli cfg-set-syntax 2 "--set runduration_s: expected section.key=value" \
+    "$CP_SOURCE_DIR/configs/default.ini" --set runduration_s
+run_cli cfg-int-range 2 "lanes = 17 is outside [1, 16]" "$CP_SOURCE_DIR/configs/default.ini" \
+    --set scenario.lanes=17
+
+# A scenario whose network lacks the lanes it names: lanes = 7 on the 5-lane corridor.
+# With NGSIM leaders (the default) the stitching refuses more than its 5 lanes (exit 2).
+run_cli lanes-ngsim 2 "lanes = 7" "$CP_SOURCE_DIR/configs/default.ini" --set scenario.lanes=7
+# With CSV leaders and a profile for each of the 7 lanes, nothing checks the network
+# before SUMO: SUMO refuses the first vehicle in a missing lane and the run fails with the
+# runtime status 1 (one line, no output kept). Exit 2 needs a lane-count check in sim.c
+# (reported in the issue).
+mkdir "$work/prof7"
+for i in 0 1 2 3 4 5 6; do
+    cp "$CP_SOURCE_DIR/sumo_scenarios/us101/profiles/synthetic/lane0.csv" "$work/prof7/lane$i.csv"
+done
+run_cli lanes-csv 1 "Invalid departlane definition for vehicle 'lead5'" \
+    "$CP_SOURCE_DIR/configs/default.ini" --set scenario.lanes=7 \
+    --set scenario.leader_source=csv --set "scenario.leader_profile_dir=$work/prof7"
+# a malformed profile names file:line
+cp -r "$work/prof7" "$work/profbad"
+printf 't_s,v_mps\n0,10\n0.1,ten\n' >"$work/profbad/lane2.csv"
+run_cli profile-row 2 "$work/profbad/lane2.csv:3: expected 't_s,v_mps' numbers" \
+    "$CP_SOURCE_DIR/configs/default.ini" --set scenario.leader_source=csv \
+    --set "scenario.leader_profile_dir=$work/profbad"
+
+# ---- NGSIM files ----------------------------------------------------------------------
+# cavplatoon stitch --data with a malformed vehicles CSV: file:line, exit 2, no folder.
+hdr="vehicle_id,ngsim_lane,t_s,y_m,v_mps,a_mps2,length_m"
+printf '%s\n5,4,0.0,11.6,13.2,-1.2,5.1\n5,4,0.1,12.9,abc,-1.2,5.1\n' "$hdr" >"$work/veh.csv"
+expect stitch-row 2 "$work/veh.csv:3: field 5 (v_mps)" \
+    "$CAVPLATOON" stitch --seed 1 --data "$work/veh.csv" --out "$work/out-stitch"
+no_output "$work/out-stitch" stitch-row
+printf '%s\n5,4,0.0,11.6,13.2,-1.2,5.1\n5,9,0.1,12.9,13.1,-1.2,5.1\n' "$hdr" >"$work/veh9.csv"
+expect stitch-lane 2 "$work/veh9.csv:3: vehicle_id must be an integer and ngsim_lane one of" \
+    "$CAVPLATOON" stitch --seed 1 --data "$work/veh9.csv" --out "$work/out-stitch9"
+no_output "$work/out-stitch9" stitch-lane
+
+# tools/ngsim-extract with a malformed raw row: file:line, exit 2, none of its files.
+raw="$CP_SOURCE_DIR/sumo_scenarios/us101/data/ngsim/trajectories-0750am-first65535rows.csv.gz"
+gzip -dc "$raw" | head -5 >"$work/raw.csv" || true
+sed -i '4s/,[^,]*$/,xyz/' "$work/raw.csv"
+expect extract-value 2 "$work/raw.csv:4: Time_Headway = 'xyz' is not a number" \
+    /usr/bin/python3 "$CP_SOURCE_DIR/tools/ngsim-extract" --raw "$work/raw.csv" \
+    --out "$work/out-extract"
+gzip -dc "$raw" | head -3 >"$work/raw2.csv" || true
+sed -i '3s/,[^,]*$//' "$work/raw2.csv"
+expect extract-fields 2 "$work/raw2.csv:3: expected 18 fields, found 17" \
+    /usr/bin/python3 "$CP_SOURCE_DIR/tools/ngsim-extract" --raw "$work/raw2.csv" \
+    --out "$work/out-extract2"
+for f in ngsim_lane_vehicles.csv ngsim_pairs.csv ngsim_pairs_index.csv; do
+    [ ! -e "$work/out-extract/$f" ] && [ ! -e "$work/out-extract2/$f" ] ||
+        fail "ngsim-extract wrote $f from bad input"
+done
+
+# ---- sweep files ----------------------------------------------------------------------
+# [sweep] errors are refused before anything is planned: one line naming the sweep file,
+# exit 2, no sweep folder (so no results database at all). tools/sweep names the file but
+# not the line (configparser keeps no line numbers; reported in the issue).
+sweep() { /usr/bin/python3 "$CP_SOURCE_DIR/tools/sweep" "$@"; }
+base="config = $CP_SOURCE_DIR/configs/default.ini"
+printf '[sweep]\n%s\nfunctionalities = AV\ncv_shares = 0.1\nseeds = 1\nbogus = 3\n' \
+    "$base" >"$work/key.ini"
+expect sweep-key 2 "$work/key.ini: unknown [sweep] key 'bogus'" \
+    sweep "$work/key.ini" --out "$work/out-sweep-key"
+no_output "$work/out-sweep-key" sweep-key
+printf '[sweep]\n%s\nfunctionalities = AV\ncv_shares = 0.1, abc\nseeds = 1\n' \
+    "$base" >"$work/value.ini"
+expect sweep-value 2 "$work/value.ini: could not convert string to float: 'abc'" \
+    sweep "$work/value.ini" --out "$work/out-sweep-value"
+no_output "$work/out-sweep-value" sweep-value
+printf '[sweep]\nconfig = nothere.ini\nfunctionalities = AV\ncv_shares = 0.1\nseeds = 1\n' \
+    >"$work/noconfig.ini"
+expect sweep-config 2 "$work/noconfig.ini: config $work/nothere.ini does not exist" \
+    sweep "$work/noconfig.ini" --out "$work/out-sweep-config"
+no_output "$work/out-sweep-config" sweep-config
+printf '[sweep]\n%s\nfunctionalities = XYZ\ncv_shares = 0.1\nseeds = 1\n' \
+    "$base" >"$work/func.ini"
+expect sweep-enum 2 "$work/func.ini: unknown functionality 'XYZ'" \
+    sweep "$work/func.ini" --out "$work/out-sweep-func"
+no_output "$work/out-sweep-func" sweep-func
+# A bad value in [set] is only seen by cavplatoon: the sweep runs, every run fails with
+# the CLI's one line, the sweep exits 1 and its database marks the run failed (never ok).
+printf '[sweep]\n%s\nfunctionalities = AV\ncv_shares = 0.1\nseeds = 1\n[set]\nrun.duration_s = abc\n' \
+    "$base" >"$work/set.ini"
+set +e
+CAVPLATOON="$CAVPLATOON" sweep "$work/set.ini" -j 1 --out "$work/out-sweep-set" \
+    >"$work/o" 2>"$work/e"
+rc=$?
+set -e
+[ "$rc" -eq 1 ] || fail "sweep-set: exit $rc, expected 1"
+/usr/bin/python3 - "$work/out-sweep-set/results.sqlite" <<'EOF' || fail "sweep-set: database"
+import sqlite3, sys
+rows = sqlite3.connect(sys.argv[1]).execute("select status, exit_code, error from runs").fetchall()
+assert len(rows) == 1, rows
+status, code, error = rows[0]
+assert status == "failed" and code == 2, rows
+assert "--set run.duration_s=abc" in error and "is not a number" in error, rows
+print("sweep-set: exit 1, run failed with exit 2: %s" % error)
+EOF
+[ ! -e "$work/out-sweep-set/runs/AV-cv0.1-s000/summary.json" ] || fail "sweep-set: summary"
+echo "bad-input checks passed"
