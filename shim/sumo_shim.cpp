@@ -343,6 +343,19 @@ int sv_vehicle_type(sv_sim *s, const char *id, char *buf, size_t cap) {
     });
 }
 
+int sv_route_lanes(sv_sim *s, const char *route, char *edge, size_t cap, int *lanes) {
+    return sv_guard(s, [&] {
+        std::vector<std::string> edges = lib::Route::getEdges(route);
+        if (edges.empty()) {
+            sv_msg(s, "route has no edges");
+            return CP_ENOTFOUND;
+        }
+        std::snprintf(edge, cap, "%s", edges[0].c_str());
+        *lanes = lib::Edge::getLaneNumber(edges[0]);
+        return CP_OK;
+    });
+}
+
 int sv_set_type(sv_sim *s, const char *id, const char *type) {
     return sv_guard(s, [&] {
         lib::Vehicle::setType(id, type);

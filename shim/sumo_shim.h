@@ -135,6 +135,9 @@ int sv_set_tau(sv_sim *s, const char *id, double tau_s);
 /* The vehicle type id of a vehicle (as SUMO reports it). */
 int sv_vehicle_type(sv_sim *s, const char *id, char *buf, size_t cap);
 
+/* The first edge of a route and its number of lanes. */
+int sv_route_lanes(sv_sim *s, const char *route, char *edge, size_t cap, int *lanes);
+
 /* Switches a vehicle to another vehicle type. */
 int sv_set_type(sv_sim *s, const char *id, const char *type);
 

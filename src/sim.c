@@ -232,6 +232,19 @@ static int insert_fleet(sim *s, cp_diag *d) {
     if (c->traffic.source == CP_TRAFFIC_ROUTES) {
         return CP_OK; /* SUMO inserts them from its route files */
     }
+    /* the network must have the lanes the configuration names */
+    char edge[SV_ID_MAX];
+    int n_lanes = 0;
+    int rc0 = sv_route_lanes(s->sumo, c->scenario.route, edge, sizeof edge, &n_lanes);
+    if (rc0 != CP_OK) {
+        return cp_diag_set(d, CP_EINVAL, NULL, 0, "scenario.route = '%s': %s",
+                           c->scenario.route, sv_errmsg(s->sumo));
+    }
+    if (c->scenario.lanes > n_lanes) {
+        return cp_diag_set(d, CP_EINVAL, NULL, 0, "scenario.lanes = %d, but route '%s' starts "
+                           "on edge '%s' with %d lanes", c->scenario.lanes, c->scenario.route,
+                           edge, n_lanes);
+    }
     int lanes = c->scenario.lanes;
     int *order = malloc((size_t)s->nv * sizeof *order);
     if (order == NULL) {

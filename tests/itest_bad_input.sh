@@ -64,15 +64,13 @@ run_cli cfg-int-range 2 "lanes = 17 is outside [1, 16]" "$CP_SOURCE_DIR/configs/
 # A scenario whose network lacks the lanes it names: lanes = 7 on the 5-lane corridor.
 # With NGSIM leaders (the default) the stitching refuses more than its 5 lanes (exit 2).
 run_cli lanes-ngsim 2 "lanes = 7" "$CP_SOURCE_DIR/configs/default.ini" --set scenario.lanes=7
-# With CSV leaders and a profile for each of the 7 lanes, nothing checks the network
-# before SUMO: SUMO refuses the first vehicle in a missing lane and the run fails with the
-# runtime status 1 (one line, no output kept). Exit 2 needs a lane-count check in sim.c
-# (reported in the issue).
+# With CSV leaders and a profile for each of the 7 lanes, the run checks the route's first
+# edge before it adds a vehicle: exit 2, naming the key and the edge's lane count.
 mkdir "$work/prof7"
 for i in 0 1 2 3 4 5 6; do
     cp "$CP_SOURCE_DIR/sumo_scenarios/us101/profiles/synthetic/lane0.csv" "$work/prof7/lane$i.csv"
 done
-run_cli lanes-csv 1 "Invalid departlane definition for vehicle 'lead5'" \
+run_cli lanes-csv 2 "scenario.lanes = 7, but route 'corridor' starts on edge 'main' with 5 lanes" \
     "$CP_SOURCE_DIR/configs/default.ini" --set scenario.lanes=7 \
     --set scenario.leader_source=csv --set "scenario.leader_profile_dir=$work/prof7"
 # a malformed profile names file:line
