@@ -110,49 +110,36 @@ for f in ngsim_lane_vehicles.csv ngsim_pairs.csv ngsim_pairs_index.csv; do
 done
 
 # ---- sweep files ----------------------------------------------------------------------
-# [sweep] errors are refused before anything is planned: one line naming the sweep file,
-# exit 2, no sweep folder (so no results database at all). tools/sweep names the file but
-# not the line (configparser keeps no line numbers; reported in the issue).
+# Sweep-file errors are refused before anything is planned: one line naming the sweep
+# file and line, exit 2, no sweep folder (so no results database at all).
 sweep() { /usr/bin/python3 "$CP_SOURCE_DIR/tools/sweep" "$@"; }
 base="config = $CP_SOURCE_DIR/configs/default.ini"
 printf '[sweep]\n%s\nfunctionalities = AV\ncv_shares = 0.1\nseeds = 1\nbogus = 3\n' \
     "$base" >"$work/key.ini"
-expect sweep-key 2 "$work/key.ini: unknown [sweep] key 'bogus'" \
+expect sweep-key 2 "$work/key.ini:6: unknown [sweep] key 'bogus'" \
     sweep "$work/key.ini" --out "$work/out-sweep-key"
 no_output "$work/out-sweep-key" sweep-key
 printf '[sweep]\n%s\nfunctionalities = AV\ncv_shares = 0.1, abc\nseeds = 1\n' \
     "$base" >"$work/value.ini"
-expect sweep-value 2 "$work/value.ini: could not convert string to float: 'abc'" \
+expect sweep-value 2 "$work/value.ini:4: cv_shares: could not convert string to float: 'abc'" \
     sweep "$work/value.ini" --out "$work/out-sweep-value"
 no_output "$work/out-sweep-value" sweep-value
 printf '[sweep]\nconfig = nothere.ini\nfunctionalities = AV\ncv_shares = 0.1\nseeds = 1\n' \
     >"$work/noconfig.ini"
-expect sweep-config 2 "$work/noconfig.ini: config $work/nothere.ini does not exist" \
+expect sweep-config 2 "$work/noconfig.ini:2: config $work/nothere.ini does not exist" \
     sweep "$work/noconfig.ini" --out "$work/out-sweep-config"
 no_output "$work/out-sweep-config" sweep-config
 printf '[sweep]\n%s\nfunctionalities = XYZ\ncv_shares = 0.1\nseeds = 1\n' \
     "$base" >"$work/func.ini"
-expect sweep-enum 2 "$work/func.ini: unknown functionality 'XYZ'" \
+expect sweep-enum 2 "$work/func.ini:3: unknown functionality 'XYZ'" \
     sweep "$work/func.ini" --out "$work/out-sweep-func"
 no_output "$work/out-sweep-func" sweep-func
-# A bad value in [set] is only seen by cavplatoon: the sweep runs, every run fails with
-# the CLI's one line, the sweep exits 1 and its database marks the run failed (never ok).
+# A bad value in [set] (or of a swept key) is checked with the CLI before any run: one line
+# with the sweep file's line and the CLI's reason, exit 2, no sweep folder.
 printf '[sweep]\n%s\nfunctionalities = AV\ncv_shares = 0.1\nseeds = 1\n[set]\nrun.duration_s = abc\n' \
     "$base" >"$work/set.ini"
-set +e
-CAVPLATOON="$CAVPLATOON" sweep "$work/set.ini" -j 1 --out "$work/out-sweep-set" \
-    >"$work/o" 2>"$work/e"
-rc=$?
-set -e
-[ "$rc" -eq 1 ] || fail "sweep-set: exit $rc, expected 1"
-/usr/bin/python3 - "$work/out-sweep-set/results.sqlite" <<'EOF' || fail "sweep-set: database"
-import sqlite3, sys
-rows = sqlite3.connect(sys.argv[1]).execute("select status, exit_code, error from runs").fetchall()
-assert len(rows) == 1, rows
-status, code, error = rows[0]
-assert status == "failed" and code == 2, rows
-assert "--set run.duration_s=abc" in error and "is not a number" in error, rows
-print("sweep-set: exit 1, run failed with exit 2: %s" % error)
-EOF
-[ ! -e "$work/out-sweep-set/runs/AV-cv0.1-s000/summary.json" ] || fail "sweep-set: summary"
+expect sweep-set 2 "$work/set.ini:7: --set run.duration_s=abc: duration_s = 'abc' is not a number" \
+    env CAVPLATOON="$CAVPLATOON" /usr/bin/python3 "$CP_SOURCE_DIR/tools/sweep" "$work/set.ini" \
+    --out "$work/out-sweep-set"
+no_output "$work/out-sweep-set" sweep-set
 echo "bad-input checks passed"
