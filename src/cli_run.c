@@ -295,7 +295,9 @@ int cp_cmd_run(int argc, char **argv) {
     if (cf != NULL) {
         char line[512];
         while (fgets(line, sizeof line, cf) != NULL) {
-            if (line[0] != '\n') {
+            /* SUMO's last error, not its last warning */
+            if (strstr(line, "Error") != NULL || strstr(line, "Assertion") != NULL ||
+                strstr(line, "terminate") != NULL) {
                 snprintf(last, sizeof last, "%s", line);
             }
         }
