@@ -108,8 +108,103 @@ static int entry_cmp(const void *pa, const void *pb) {
     return (a->id > b->id) - (a->id < b->id);
 }
 
+/* The sort below is an introsort on the entries themselves, not glibc's qsort: qsort
+** allocates a merge buffer with malloc whenever the array exceeds 1024 bytes (22 entries),
+** i.e. on every tick of every corridor (tests/itest_no_alloc.sh found it, issue 10), and
+** gsl_heapsort, allocation-free, swaps byte by byte and measured 8 times slower than qsort
+** at 5000 entries. entry_cmp is a total order (ids are unique), so every correct sort gives
+** the same table as qsort did. */
+static void entry_swap(cp_nb_entry *a, cp_nb_entry *b) {
+    cp_nb_entry t = *a;
+    *a = *b;
+    *b = t;
+}
+
+static void insertion_sort(cp_nb_entry *e, size_t n) {
+    for (size_t i = 1; i < n; i++) {
+        cp_nb_entry x = e[i];
+        size_t j = i;
+        for (; j > 0 && entry_cmp(&x, &e[j - 1]) < 0; j--) {
+            e[j] = e[j - 1];
+        }
+        e[j] = x;
+    }
+}
+
+static void sift_down(cp_nb_entry *e, size_t root, size_t n) {
+    for (size_t child; (child = 2 * root + 1) < n; root = child) {
+        if (child + 1 < n && entry_cmp(&e[child], &e[child + 1]) < 0) {
+            child++;
+        }
+        if (entry_cmp(&e[root], &e[child]) >= 0) {
+            return;
+        }
+        entry_swap(&e[root], &e[child]);
+    }
+}
+
+static void heap_sort(cp_nb_entry *e, size_t n) {
+    for (size_t i = n / 2; i-- > 0;) {
+        sift_down(e, i, n);
+    }
+    for (size_t end = n; end-- > 1;) {
+        entry_swap(&e[0], &e[end]);
+        sift_down(e, 0, end);
+    }
+}
+
+/* Quicksort with the median of three as pivot, recursing into the smaller part (stack depth
+** at most log2 n) and handing a part to heap_sort once depth_left runs out (O(n log n) in
+** every case); parts of up to 16 entries are left for one final insertion sort. */
+static void intro_sort(cp_nb_entry *e, size_t n, int depth_left) {
+    while (n > 16) {
+        if (depth_left-- == 0) {
+            heap_sort(e, n);
+            return;
+        }
+        size_t mid = n / 2, last = n - 1;
+        if (entry_cmp(&e[mid], &e[0]) < 0) {
+            entry_swap(&e[mid], &e[0]);
+        }
+        if (entry_cmp(&e[last], &e[0]) < 0) {
+            entry_swap(&e[last], &e[0]);
+        }
+        if (entry_cmp(&e[last], &e[mid]) < 0) {
+            entry_swap(&e[last], &e[mid]);
+        }
+        cp_nb_entry pivot = e[mid];
+        size_t i = 0, j = last;
+        for (;;) { /* Hoare partition: e[0..j] <= pivot <= e[j+1..n-1] */
+            while (entry_cmp(&e[i], &pivot) < 0) {
+                i++;
+            }
+            while (entry_cmp(&pivot, &e[j]) < 0) {
+                j--;
+            }
+            if (i >= j) {
+                break;
+            }
+            entry_swap(&e[i++], &e[j--]);
+        }
+        size_t left = j + 1;
+        if (left < n - left) {
+            intro_sort(e, left, depth_left);
+            e += left;
+            n -= left;
+        } else {
+            intro_sort(e + left, n - left, depth_left);
+            n = left;
+        }
+    }
+}
+
 void cp_nb_sort(cp_nb_entry *e, size_t n) {
-    qsort(e, n, sizeof *e, entry_cmp);
+    int depth = 0;
+    for (size_t m = n; m > 1; m /= 2) {
+        depth += 2;
+    }
+    intro_sort(e, n, depth);
+    insertion_sort(e, n);
 }
 
 /* First index whose (lane, pos) is after (lane, pos_m): lane greater, or the same lane and

@@ -419,24 +419,29 @@ static int after_step(sim *s, double t_s, cp_diag *d) {
     return CP_OK;
 }
 
-typedef struct x_key {
-    double x_m;
-    int index;
-} x_key;
-
-static int by_x(const void *a, const void *b) {
-    const x_key *ka = a, *kb = b;
-    if (ka->x_m != kb->x_m) {
-        return ka->x_m < kb->x_m ? -1 : 1;
-    }
-    return ka->index - kb->index; /* a total order, so the result is deterministic */
+/* x of vehicle i in this tick's snapshot, with the index as tie-break (a total order, so
+** the sorted list is deterministic). */
+static int x_before(const sim *s, int i, int j) {
+    double xi = s->snap[s->v[i].snap].x_m, xj = s->snap[s->v[j].snap].x_m;
+    return xi < xj || (xi == xj && i < j);
 }
 
 /* Spec 10 step 1: every connected vehicle present broadcasts its state (GPS noise drawn
 ** from its own stream); the list of connected vehicles sorted by x serves the range
 ** queries of SVIS. t_state_s is the time of the snapshot. */
 static int broadcast(sim *s, double t_state_s, cp_diag *d) {
-    s->nconn = 0;
+    /* Keep last tick's order (still present vehicles first, then newcomers) and repair it
+    ** with an insertion sort: vehicles rarely overtake within 0.1 s, so this is linear in
+    ** practice, and it allocates nothing (glibc's qsort mallocs above 1 KiB). */
+    int n = 0;
+    for (int k = 0; k < s->nconn; k++) {
+        veh *v = &s->v[s->conn[k]];
+        v->in_conn = 0;
+        if (v->state == VEH_DRIVING && v->snap >= 0) {
+            s->conn[n++] = s->conn[k];
+            v->in_conn = 1;
+        }
+    }
     for (int i = 0; i < s->nv; i++) {
         veh *v = &s->v[i];
         v->sent_now = 0;
@@ -446,14 +451,19 @@ static int broadcast(sim *s, double t_state_s, cp_diag *d) {
         const sv_vehicle *sn = &s->snap[v->snap];
         v->sent_now = cp_v2v_send(&v->v2v, &s->cfg->v2v, t_state_s, sn->x_m, sn->y_m,
                                   sn->v_mps, sn->a_mps2, &v->msg_now);
-        s->xkeys[s->nconn].x_m = sn->x_m;
-        s->xkeys[s->nconn].index = i;
-        s->nconn++;
+        if (!v->in_conn) {
+            s->conn[n++] = i;
+            v->in_conn = 1;
+        }
     }
-    qsort(s->xkeys, (size_t)s->nconn, sizeof *s->xkeys, by_x);
-    for (int k = 0; k < s->nconn; k++) {
-        s->conn[k] = s->xkeys[k].index;
+    for (int k = 1; k < n; k++) {
+        int x = s->conn[k], j = k;
+        for (; j > 0 && x_before(s, x, s->conn[j - 1]); j--) {
+            s->conn[j] = s->conn[j - 1];
+        }
+        s->conn[j] = x;
     }
+    s->nconn = n;
     (void)d;
     return CP_OK;
 }
@@ -655,7 +665,6 @@ static void sim_free(sim *s) {
     free(s->idbuf);
     free(s->coll);
     free(s->conn);
-    free(s->xkeys);
     free(s->cands);
     free(s->nb);
     free(s->nb_of);
@@ -678,12 +687,11 @@ static int setup(sim *s, cp_diag *d) {
     s->idbuf = calloc(s->idbuf_cap, sizeof *s->idbuf);
     s->coll = calloc(s->coll_cap, sizeof *s->coll);
     s->conn = calloc((size_t)s->cap, sizeof *s->conn);
-    s->xkeys = calloc((size_t)s->cap, sizeof *s->xkeys);
     s->cands = calloc((size_t)s->cands_cap, sizeof *s->cands);
     s->nb = calloc((size_t)s->cap, sizeof *s->nb);
     s->nb_of = calloc((size_t)s->cap, sizeof *s->nb_of);
     if (s->snap == NULL || s->idbuf == NULL || s->coll == NULL || s->conn == NULL ||
-        s->xkeys == NULL || s->cands == NULL || s->nb == NULL || s->nb_of == NULL) {
+        s->cands == NULL || s->nb == NULL || s->nb_of == NULL) {
         return cp_diag_set(d, CP_ENOMEM, NULL, 0, "out of memory");
     }
     int rc = cp_svis_params_derive(&s->svis, &c->svis, c->v2v.gps_sd_m,

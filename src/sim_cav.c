@@ -78,8 +78,10 @@ static int gather_candidates(sim *s, const veh *e, double t_state_s) {
     return n;
 }
 
-/* Classifies target `t` (vehicle index or -1) in role r for ego e; returns the verdict. */
-static cp_verdict classify(sim *s, veh *e, int r, int t, double t_state_s) {
+/* Classifies target `t` (vehicle index or -1) in role r for ego e; returns the verdict.
+** *n_cands is the ego's candidate count this tick, -1 until gathered (once per tick: the
+** candidates are the same for every role). */
+static cp_verdict classify(sim *s, veh *e, int r, int t, double t_state_s, int *n_cands) {
     cp_svis_target *st = &e->svis[r];
     if (st->target != t) {
         /* After a lane change the new predecessor is the adjacent-lane leader classified
@@ -108,8 +110,10 @@ static cp_verdict classify(sim *s, veh *e, int r, int t, double t_state_s) {
         cp_svis_radar radar;
         cp_svis_radar_measure(&radar, &s->svis, tg->x_m - me->x_m, tg->y_m - me->y_m,
                               tg->v_mps - me->v_mps, &e->radar);
-        int n = gather_candidates(s, e, t_state_s);
-        verdict = cp_svis_target_step(st, &s->svis, &radar, s->cands, n, t_state_s,
+        if (*n_cands < 0) {
+            *n_cands = gather_candidates(s, e, t_state_s);
+        }
+        verdict = cp_svis_target_step(st, &s->svis, &radar, s->cands, *n_cands, t_state_s,
                                       s->cfg->run.step_s);
     }
     cp_svis_event ev;
@@ -192,13 +196,14 @@ int sim_cav_tick(sim *s, veh *v, double t_s) {
     }
 
     cp_planner_links links = {CP_VERDICT_UNKNOWN, 0, CP_VERDICT_UNKNOWN, 0};
+    int n_cands = -1;
     cp_planner_input in = {.v_mps = v->pt.v_mps, .a_mps2 = v->pt.a_mps2};
     if (is_cooperative(func)) {
-        links.pred = classify(s, v, CP_SVIS_ROLE_FRONT, front, t_state);
+        links.pred = classify(s, v, CP_SVIS_ROLE_FRONT, front, t_state, &n_cands);
         links.pred_fresh = identified_accel(s, v, CP_SVIS_ROLE_FRONT, t_state,
                                             &in.a_pred_mps2);
         if (uses_second(func)) {
-            links.pred2 = classify(s, v, CP_SVIS_ROLE_SECOND, second, t_state);
+            links.pred2 = classify(s, v, CP_SVIS_ROLE_SECOND, second, t_state, &n_cands);
             links.pred2_fresh = identified_accel(s, v, CP_SVIS_ROLE_SECOND, t_state,
                                                  &in.a_pred2_mps2);
         }
@@ -207,8 +212,8 @@ int sim_cav_tick(sim *s, veh *v, double t_s) {
         /* spec 10 steps 2-3: classify the adjacent-lane leaders, then decide */
         int left, right;
         sim_lc_adjacent(s, v, &left, &right);
-        classify(s, v, CP_SVIS_ROLE_LEFT, left, t_state);
-        classify(s, v, CP_SVIS_ROLE_RIGHT, right, t_state);
+        classify(s, v, CP_SVIS_ROLE_LEFT, left, t_state, &n_cands);
+        classify(s, v, CP_SVIS_ROLE_RIGHT, right, t_state, &n_cands);
         int rc = sim_lc_tick(s, v, t_state);
         if (rc != CP_OK) {
             return rc;

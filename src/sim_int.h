@@ -51,6 +51,7 @@ typedef struct veh {
     cp_v2v_channel v2v;        /* connected vehicles: this vehicle's broadcasts */
     cp_v2v_msg msg_now;        /* the message broadcast this tick (own GPS fix) */
     int sent_now;
+    int in_conn;               /* listed in sim.conn this tick */
     cp_planner_state planner;  /* automated vehicles */
     cp_svis_target svis[SIM_ROLES];
     cp_verdict shown[SIM_ROLES]; /* verdicts shown in FCD, to write only changes */
@@ -86,7 +87,6 @@ typedef struct sim {
     sv_collision *coll;
     size_t coll_cap;
     int *conn;          /* connected vehicles present this tick, sorted by x */
-    struct x_key *xkeys; /* scratch for that sort */
     int nconn;
     cp_svis_cand *cands; /* scratch for one SVIS step */
     int cands_cap;

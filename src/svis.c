@@ -92,18 +92,30 @@ void cp_svis_target_reset(cp_svis_target *st, int target_vehicle, int role, doub
     st->cur = 0;
 }
 
-static int cmp_cand(const void *a, const void *b) {
-    int sa = ((const cp_svis_cand *)a)->sender, sb = ((const cp_svis_cand *)b)->sender;
-    return (sa > sb) - (sa < sb);
-}
-
 /* Sorts cands by sender when they are not sorted yet (an O(n) check first: the loop usually
-** builds them in vehicle order). */
+** builds them in vehicle order). A Shell sort in place (gaps of Ciura, 2001), not glibc's
+** qsort: qsort allocates a merge buffer with malloc above 1024 bytes (32 candidates), which
+** tests/itest_no_alloc.sh found on every tick of the 500-vehicle corridor (issue 10). The
+** senders are distinct, so the order is the one qsort gave. */
 static void sort_cands(cp_svis_cand *cands, int n) {
-    for (int i = 1; i < n; i++) {
-        if (cands[i].sender < cands[i - 1].sender) {
-            qsort(cands, (size_t)n, sizeof *cands, cmp_cand);
-            return;
+    /* gaps suited to n <= CP_SVIS_MAX_CANDS (128); the final gap 1 sorts any n */
+    static const int gaps[] = {57, 23, 10, 4, 1};
+    int sorted = 1;
+    for (int i = 1; i < n && sorted; i++) {
+        sorted = cands[i].sender >= cands[i - 1].sender;
+    }
+    if (sorted) {
+        return;
+    }
+    for (size_t g = 0; g < sizeof gaps / sizeof gaps[0]; g++) {
+        int gap = gaps[g];
+        for (int i = gap; i < n; i++) {
+            cp_svis_cand x = cands[i];
+            int j = i;
+            for (; j >= gap && cands[j - gap].sender > x.sender; j -= gap) {
+                cands[j] = cands[j - gap];
+            }
+            cands[j] = x;
         }
     }
 }

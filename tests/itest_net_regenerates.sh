@@ -15,3 +15,5 @@ check() { # scenario folder, committed net file
 }
 check us101 corridor.net.xml
 check us101_site site.net.xml
+check platoon platoon.net.xml
+check scaled scaled.net.xml
