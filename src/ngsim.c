@@ -1,6 +1,8 @@
 /* ngsim.c: reader of the NGSIM lane-vehicles CSV (see ngsim.h). */
 #include "ngsim.h"
 
+#include "cp_buf.h"
+
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
@@ -67,24 +69,7 @@ static int push_vehicle(cp_ngsim_data *data, size_t *cap) {
 }
 
 static int push_sample(cp_ngsim_vehicle *v, size_t *cap, double v_mps, double a_mps2) {
-    if (v->n == *cap) {
-        size_t nc = *cap ? *cap * 2 : 512;
-        double *nv = realloc(v->v_mps, nc * sizeof *nv);
-        if (nv == NULL) {
-            return CP_ENOMEM;
-        }
-        v->v_mps = nv;
-        double *na = realloc(v->a_mps2, nc * sizeof *na);
-        if (na == NULL) {
-            return CP_ENOMEM;
-        }
-        v->a_mps2 = na;
-        *cap = nc;
-    }
-    v->v_mps[v->n] = v_mps;
-    v->a_mps2[v->n] = a_mps2;
-    v->n++;
-    return CP_OK;
+    return cp_buf_push2(&v->v_mps, &v->a_mps2, &v->n, cap, 512, v_mps, a_mps2);
 }
 
 static int seen_before(const cp_ngsim_data *data, int id) {

@@ -1,6 +1,8 @@
 /* profile.c: lane-leader speed profiles from CSV (see profile.h). */
 #include "profile.h"
 
+#include "cp_buf.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -14,24 +16,7 @@ void cp_profile_free(cp_profile *p) {
 }
 
 static int push(cp_profile *p, size_t *cap, double t, double v) {
-    if (p->n == *cap) {
-        size_t nc = *cap ? *cap * 2 : 1024;
-        double *nt = realloc(p->t_s, nc * sizeof *nt);
-        if (nt == NULL) {
-            return CP_ENOMEM;
-        }
-        p->t_s = nt;
-        double *nv = realloc(p->v_mps, nc * sizeof *nv);
-        if (nv == NULL) {
-            return CP_ENOMEM;
-        }
-        p->v_mps = nv;
-        *cap = nc;
-    }
-    p->t_s[p->n] = t;
-    p->v_mps[p->n] = v;
-    p->n++;
-    return CP_OK;
+    return cp_buf_push2(&p->t_s, &p->v_mps, &p->n, cap, 1024, t, v);
 }
 
 static int check_sample(const cp_profile *p, double t, double v, const char *path, int line,
