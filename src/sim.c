@@ -48,12 +48,13 @@ static const char *kind_type(const sim *s, cp_kind k) {
 static double equilibrium_gap(const sim *s, const veh *f, double v_mps) {
     if (f->kind == CP_KIND_NONE) {
         /* an empty slot keeps the room of a human of mean headway */
-        return 2.0 + 0.5 * (s->cfg->human.t_min_s + s->cfg->human.t_max_s) * v_mps;
+        const cp_human_cfg *h = &s->cfg->human;
+        return h->s0_m + 0.5 * (h->t_min_s + h->t_max_s) * v_mps;
     }
     if (f->kind == CP_KIND_AUTO) {
         return s->cfg->acc.r_m + s->cfg->acc.th_s * v_mps;
     }
-    return 2.0 /* human s0, paper Table III */ + f->tau_s * v_mps;
+    return s->cfg->human.s0_m + f->tau_s * v_mps;
 }
 
 static int load_profiles(sim *s, cp_diag *d) {
@@ -91,8 +92,6 @@ static int load_profiles(sim *s, cp_diag *d) {
     return CP_OK;
 }
 
-/* Draws the fleet and places it: per lane a leader in front, followers behind it at their
-** equilibrium gaps, the rearmost vehicle of each lane at scenario.start_pos_m. */
 /* Fills the per-vehicle state of s->v[i], whose id, kind, lane and tau_s are set. */
 static int init_vehicle(sim *s, int i, cp_diag *d) {
     const cp_config *c = s->cfg;
@@ -113,7 +112,7 @@ static int init_vehicle(sim *s, int i, cp_diag *d) {
         cp_metrics_vehicle_init(&v->metrics, v->kind, c->acc.th_s, c->acc.r_m);
     } else {
         /* humans: their own spacing policy, s0 (paper Table III) and own T */
-        cp_metrics_vehicle_init(&v->metrics, v->kind, v->tau_s, 2.0);
+        cp_metrics_vehicle_init(&v->metrics, v->kind, v->tau_s, c->human.s0_m);
     }
     if (cp_idmap_put(&s->ids, v->id, i) != CP_OK) {
         return cp_diag_set(d, CP_ENOMEM, NULL, 0, "id map full");
@@ -178,6 +177,8 @@ static int register_entry(sim *s, const char *id, cp_diag *d) {
     return i;
 }
 
+/* Draws the fleet and places it: per lane a leader in front, followers behind it at their
+** equilibrium gaps, the rearmost vehicle of each lane at scenario.start_pos_m. */
 static int build_fleet(sim *s, cp_diag *d) {
     const cp_config *c = s->cfg;
     int lanes = c->scenario.lanes, n = c->traffic.vehicles;
