@@ -364,6 +364,21 @@ int sv_set_type(sv_sim *s, const char *id, const char *type) {
     });
 }
 
+int sv_get_param(sv_sim *s, const char *id, const char *key, char *buf, size_t cap) {
+    return sv_guard(s, [&] {
+        std::snprintf(buf, cap, "%s", lib::Vehicle::getParameter(id, key).c_str());
+        return CP_OK;
+    });
+}
+
+int sv_set_length(sv_sim *s, const char *id, double length_m) {
+    return sv_guard(s, [&] {
+        lib::Vehicle::setLength(id, length_m);
+        s->info.erase(id);
+        return CP_OK;
+    });
+}
+
 int sv_set_param(sv_sim *s, const char *id, const char *key, const char *value) {
     return sv_guard(s, [&] {
         lib::Vehicle::setParameter(id, key, value);

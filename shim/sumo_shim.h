@@ -141,6 +141,12 @@ int sv_route_lanes(sv_sim *s, const char *route, char *edge, size_t cap, int *la
 /* Switches a vehicle to another vehicle type. */
 int sv_set_type(sv_sim *s, const char *id, const char *type);
 
+/* Reads a generic vehicle parameter ("" when it is not set). */
+int sv_get_param(sv_sim *s, const char *id, const char *key, char *buf, size_t cap);
+
+/* Sets a vehicle's own length [m] (a vehicle-specific copy of its type). */
+int sv_set_length(sv_sim *s, const char *id, double length_m);
+
 /* Sets a generic vehicle parameter (shown in FCD with --fcd-output.params). */
 int sv_set_param(sv_sim *s, const char *id, const char *key, const char *value);
 

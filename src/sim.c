@@ -174,6 +174,21 @@ static int register_entry(sim *s, const char *id, cp_diag *d) {
         sumo_fail(s, rc, "set type", d);
         return -1;
     }
+    /* a route file may carry the measured length (the site's NGSIM vehicles) */
+    char len[64];
+    if ((rc = sv_get_param(s->sumo, id, "ngsim_length_m", len, sizeof len)) != CP_OK) {
+        sumo_fail(s, rc, "vehicle parameter", d);
+        return -1;
+    }
+    char *end = NULL;
+    double length_m = len[0] ? strtod(len, &end) : 0.0;
+    if (len[0] && end != len && *end == '\0' && length_m > 0.0 && length_m < 30.0) {
+        v->length_m = length_m;
+        if ((rc = sv_set_length(s->sumo, id, length_m)) != CP_OK) {
+            sumo_fail(s, rc, "vehicle length", d);
+            return -1;
+        }
+    }
     return i;
 }
 
