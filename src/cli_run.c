@@ -9,6 +9,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <ftw.h>
+#include <math.h>
 #include <jansson.h>
 #include <libgen.h>
 #include <signal.h>
@@ -119,7 +120,18 @@ static json_t *summary_json(const cp_config *c, const cp_run_result *r, int inte
     return j;
 }
 
-static void print_table(const cp_config *c, const cp_run_result *r, const char *out) {
+/* A number at a path of the summary ("metrics.cav.fuel_l_per_100km"), NAN when absent. */
+static double summary_number(json_t *j, const char *path) {
+    char buf[128];
+    snprintf(buf, sizeof buf, "%s", path);
+    for (char *tok = strtok(buf, "."); tok != NULL && j != NULL; tok = strtok(NULL, ".")) {
+        j = json_object_get(j, tok);
+    }
+    return json_is_number(j) ? json_number_value(j) : NAN;
+}
+
+static void print_table(const cp_config *c, const cp_run_result *r, const char *out,
+                        json_t *summary) {
     printf("cavplatoon run: %s\n", out);
     printf("  %-28s %s\n", "functionality", cp_functionality_names[c->cav.functionality]);
     printf("  %-28s %llu (SUMO --seed %llu)\n", "seed", (unsigned long long)c->traffic.seed,
@@ -131,6 +143,17 @@ static void print_table(const cp_config *c, const cp_run_result *r, const char *
     printf("  %-28s %d\n", "collisions", r->collisions);
     printf("  %-28s ACC %.1f %%, CACC %.1f %%, CACCu %.1f %%\n", "automated time in mode",
            100 * r->mode_share[0], 100 * r->mode_share[1], 100 * r->mode_share[2]);
+    printf("  %-28s %.1f %% (automated vehicle time in CACC or CACCu)\n",
+           "platooning utilisation",
+           100 * summary_number(summary, "metrics.cav.platooning_utilization"));
+    printf("  %-28s %.0f (%.0f misidentified), lane changes %.0f\n", "SVIS identifications",
+           summary_number(summary, "svis.identifications"),
+           summary_number(summary, "svis.misidentifications"),
+           summary_number(summary, "lane_changes.total"));
+    printf("  %-28s automated %.2f / all %.2f m/s^2, fuel all %.2f L/100 km\n", "accel RMS",
+           summary_number(summary, "metrics.cav.accel_rms_mps2"),
+           summary_number(summary, "metrics.all.accel_rms_mps2"),
+           summary_number(summary, "metrics.all.fuel_l_per_100km"));
     printf("  %-28s %.3g m/s\n", "speed tracking max error", r->speed_tracking_max_error_mps);
     printf("  %-28s %s\n", "SUMO", r->sumo_version);
 }
@@ -318,6 +341,7 @@ static int run_child(const cp_config *cfg_in, int trace, int gui, const char *pa
     cp_diag d;
     cp_diag_clear(&d);
     int rc = CP_OK;
+    json_t *j = NULL; /* the summary, once written */
 
     char path[8192];
     snprintf(path, sizeof path, "%s/config.ini", partial);
@@ -365,12 +389,11 @@ static int run_child(const cp_config *cfg_in, int trace, int gui, const char *pa
         json_decref(res.details);
         goto fail;
     }
-    json_t *j = summary_json(&cfg, &res, interrupted);
+    j = summary_json(&cfg, &res, interrupted);
     json_decref(res.details);
     snprintf(path, sizeof path, "%s/summary.json", partial);
     int jrc = json_dump_file(j, path, JSON_INDENT(2) | JSON_PRESERVE_ORDER |
                                           JSON_REAL_PRECISION(12));
-    json_decref(j);
     if (jrc != 0) {
         rc = cp_diag_set(&d, CP_EIO, path, 0, "cannot write");
         goto fail;
@@ -394,11 +417,14 @@ static int run_child(const cp_config *cfg_in, int trace, int gui, const char *pa
     if (interrupted) {
         fprintf(stderr, "cavplatoon: %s; %s holds the incomplete run (status \"interrupted\")\n",
                 d.msg, final_dir);
+        json_decref(j);
         return CP_EXIT_INTERRUPTED;
     }
-    print_table(&cfg, &res, final_dir);
+    print_table(&cfg, &res, final_dir, j);
+    json_decref(j);
     return CP_EXIT_OK;
 fail:
+    json_decref(j);
     rm_tree(partial);
     cp_cli_error(&d);
     return cp_cli_exit_code(rc);
