@@ -124,6 +124,10 @@ int sim_cav_tick(sim *s, veh *v, double t_s);
 /* Sets up the automated vehicle v at departure (powertrain, planner, SVIS targets). */
 void sim_cav_depart(sim *s, veh *v, double v0_mps);
 
+/* Builds the run's summary objects into s->res->details and writes vehicles.csv
+** (sim_report.c). */
+int sim_report(sim *s, cp_diag *d);
+
 /* Sets up a human-driven vehicle at departure (sim_human.c). */
 int sim_human_depart(sim *s, veh *v);
 
