@@ -15,6 +15,8 @@
 extern "C" {
 #endif
 
+/* The same list as the public cavplatoon.h: whichever of the two comes first defines it. */
+#ifndef CP_STATUS_LIST
 #define CP_STATUS_LIST(X)                                                         \
     X(CP_OK, 0, "ok")                                                             \
     X(CP_ERR, -1, "error")                                                        \
@@ -33,6 +35,7 @@ typedef enum cp_status {
     CP_STATUS_LIST(CP_STATUS_ENUM)
 #undef CP_STATUS_ENUM
 } cp_status;
+#endif
 
 /* Returns a static, human-readable name for a status code. Never NULL. */
 const char *cp_strerror(int status);
