@@ -499,8 +499,9 @@ static int run_child(const cp_config *cfg_in, int trace, int gui, const char *pa
         snprintf(path, sizeof path, "%s/sumo.log", partial);
         rc = cp_rundir_verify_log(path, &d);
         if (rc == CP_OK && cfg.run.fcd) {
-            snprintf(path, sizeof path, "%s/fcd.xml", partial);
-            rc = cp_rundir_verify_fcd(path, res.steps, cfg.run.step_s, res.sim_time_s, &d);
+            snprintf(path, sizeof path, "%s/%s", partial, cp_config_fcd_name(&cfg));
+            rc = cp_rundir_verify_fcd(path, res.steps, cfg.run.step_s,
+                                      cp_config_fcd_every(&cfg), res.sim_time_s, &d);
         }
         if (rc == CP_OK || !gui || tries == 100) {
             break;

@@ -37,6 +37,7 @@ const char *const cp_functionality_names[] = {"AV", "CAV", "CAVu", "CAVu-LC", NU
 const char *const cp_leader_source_names[] = {"ngsim", "csv", "field", NULL};
 const char *const cp_controller_names[] = {"cavplatoon", "sumo-cacc", NULL};
 const char *const cp_traffic_source_names[] = {"fleet", "routes", NULL};
+const char *const cp_fcd_format_names[] = {"xml", "gz", NULL};
 
 typedef enum key_kind { K_DOUBLE, K_INT, K_U64, K_BOOL, K_ENUM, K_STRING, K_PATH } key_kind;
 
@@ -69,7 +70,15 @@ static const key_def schema[] = {
     DBL("run", "step_s", run.step_s, 0.1, 0.001, 1, 0,
         "tick [s] [0.001, 1]; powertrain.td_s and human.tau_r_s must be whole numbers of at "
         "most 63 ticks"),
-    {"run", "fcd", K_BOOL, OFF(run.fcd), 1, 0, 1, 0, NULL, NULL, "write fcd.xml [bool]"},
+    {"run", "fcd", K_BOOL, OFF(run.fcd), 1, 0, 1, 0, NULL, NULL,
+     "write SUMO's FCD (fcd.xml or fcd.xml.gz, run.fcd_format) [bool]"},
+    {"run", "fcd_format", K_ENUM, OFF(run.fcd_format), CP_FCD_XML, 0, 0, 0, NULL,
+     cp_fcd_format_names,
+     "xml | gz: fcd.xml, or fcd.xml.gz compressed by SUMO itself (sizes and times: "
+     "docs/FCD.md)"},
+    DBL("run", "fcd_period_s", run.fcd_period_s, 0, 0, 1e6, 0,
+        "FCD sampling period [s] [0, 1e6], 0 = every step; a whole number of steps; SUMO's "
+        "--device.fcd.period: timesteps at 0, p, 2p, ... with the parameters' values then"),
     {"run", "profile", K_BOOL, OFF(run.profile), 0, 0, 1, 0, NULL, NULL,
      "time SUMO's step, the snapshot, the models and the commands into summary.json "
      "\"timing\" (wall-clock: not reproducible) [bool]"},
@@ -818,6 +827,15 @@ int cp_config_set(cp_config *c, const char *assignment, cp_diag *d) {
     return rc;
 }
 
+const char *cp_config_fcd_name(const cp_config *c) {
+    return c->run.fcd_format == CP_FCD_GZ ? "fcd.xml.gz" : "fcd.xml";
+}
+
+long cp_config_fcd_every(const cp_config *c) {
+    long k = c->run.fcd_period_s > 0.0 ? lround(c->run.fcd_period_s / c->run.step_s) : 1;
+    return k > 1 ? k : 1;
+}
+
 int cp_config_validate(const cp_config *c, cp_diag *d) {
     if (c->traffic.cav_share + c->traffic.chv_share > 1.0 + 1e-12) {
         return cp_diag_set(d, CP_EINVAL, NULL, 0,
@@ -851,6 +869,16 @@ int cp_config_validate(const cp_config *c, cp_diag *d) {
     }
     if (rc == CP_OK) {
         rc = cp_lc_check(&c->lc, d);
+    }
+    if (rc == CP_OK && c->run.fcd_period_s > 0.0) {
+        /* SUMO writes a timestep when (t - begin) is a multiple of the period: a period that
+        ** is no whole number of steps would skip steps unevenly */
+        double k = c->run.fcd_period_s / c->run.step_s;
+        if (k < 0.5 || fabs(k - (double)lround(k)) > 1e-9 * k) {
+            rc = cp_diag_set(d, CP_EINVAL, NULL, 0, "run.fcd_period_s = %g is not a whole "
+                             "number of run.step_s = %g steps", c->run.fcd_period_s,
+                             c->run.step_s);
+        }
     }
     if (rc == CP_OK && c->scenario.leader_source == CP_LEADER_FIELD &&
         c->field.p.t_max_s - c->field.p.t_min_s + 1e-9 < c->run.duration_s) {

@@ -41,10 +41,20 @@ typedef enum cp_functionality {
 
 extern const char *const cp_functionality_names[]; /* "AV", "CAV", "CAVu", "CAVu-LC", NULL */
 
+/* How SUMO writes the FCD (run.fcd_format). */
+typedef enum cp_fcd_format {
+    CP_FCD_XML = 0, /* fcd.xml */
+    CP_FCD_GZ = 1   /* fcd.xml.gz: SUMO compresses itself when the name ends in .gz */
+} cp_fcd_format;
+
+extern const char *const cp_fcd_format_names[]; /* "xml", "gz", NULL */
+
 typedef struct cp_run_cfg {
-    double duration_s; /* simulated time [s] (0, 1e6] */
-    double step_s;     /* tick [s] [0.001, 1]; the paper's 0.1 */
-    int fcd;           /* write fcd.xml [bool] */
+    double duration_s;   /* simulated time [s] (0, 1e6] */
+    double step_s;       /* tick [s] [0.001, 1]; the paper's 0.1 */
+    int fcd;             /* write the FCD [bool] */
+    int fcd_format;      /* cp_fcd_format */
+    double fcd_period_s; /* FCD sampling period [s], 0 = every step; a whole number of steps */
     int profile;       /* time the phases of a tick into summary.json "timing" [bool] */
 } cp_run_cfg;
 
@@ -190,6 +200,13 @@ int cp_config_set(cp_config *c, const char *assignment, cp_diag *d);
 ** configuration this accepts is one a run accepts (up to the network: scenario.lanes and
 ** the column's length are checked once SUMO has loaded it). */
 int cp_config_validate(const cp_config *c, cp_diag *d);
+
+/* The FCD's file name in the run folder: "fcd.xml" or "fcd.xml.gz" (run.fcd_format). */
+const char *cp_config_fcd_name(const cp_config *c);
+
+/* The FCD's sampling period in steps (1 when run.fcd_period_s = 0); valid after
+** cp_config_validate. */
+long cp_config_fcd_every(const cp_config *c);
 
 /* Writes the resolved configuration as INI, every key with its unit and range. */
 int cp_config_write(const cp_config *c, FILE *f);

@@ -15,6 +15,9 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <zlib.h>
+
+#include "cp_gz.h"
 
 #define RUNDIR_MAX_NAMES 64
 #define RUNDIR_NAME_MAX 256
@@ -332,23 +335,33 @@ int cp_rundir_write_json(const json_t *j, const char *path, size_t flags, cp_dia
     return rc;
 }
 
-/* The FCD check reads lines of any length (a line is one XML element). */
-int cp_rundir_verify_fcd(const char *path, long steps, double step_s, double end_s,
+/* The FCD check reads lines of any length (a line is one XML element), through zlib so that
+** fcd.xml and SUMO's fcd.xml.gz are read alike (gzopen reads a plain file as it is). A .gz
+** cut anywhere, even after a whole row or inside its CRC trailer, or corrupt, fails to read
+** (cp_gz.h) and so is incomplete too. */
+int cp_rundir_verify_fcd(const char *path, long steps, double step_s, long every, double end_s,
                          cp_diag *d) {
-    FILE *f = fopen(path, "r");
-    if (f == NULL) {
+    FILE *probe = fopen(path, "rb");
+    if (probe == NULL) {
         return cp_diag_set(d, CP_ERR, path, 0, "SUMO's FCD is missing: %s", strerror(errno));
     }
+    fclose(probe);
+    gzFile f = gzopen(path, "rb");
+    if (f == NULL) {
+        return cp_diag_set(d, CP_ERR, path, 0, "cannot read SUMO's FCD: %s", strerror(errno));
+    }
+    every = every > 1 ? every : 1;
+    const double period_s = (double)every * step_s;
     /* two roundings to SUMO's 3 time decimals, plus the binary error of a sum */
     const double tol_s = 1.1e-3;
     char *line = NULL;
     size_t cap = 0;
-    ssize_t len;
+    long len;
     long count = 0, lineno = 0;
     double prev_t = NAN;
     int in_body = 0, closed = 0, bad = 0, ts_open = 0;
     char why[160] = "";
-    while (!bad && (len = getline(&line, &cap, f)) > 0) {
+    while (!bad && (len = cp_gz_getline(f, &line, &cap)) > 0) {
         lineno++;
         if (line[len - 1] != '\n') {
             bad = 1;
@@ -356,6 +369,11 @@ int cp_rundir_verify_fcd(const char *path, long steps, double step_s, double end
             break;
         }
         line[--len] = '\0';
+        if ((long)strlen(line) != len) {
+            bad = 1;
+            snprintf(why, sizeof why, "line %ld holds a NUL byte", lineno);
+            break;
+        }
         const char *p = line + strspn(line, " \t");
         if (*p == '\0') {
             continue;
@@ -367,12 +385,12 @@ int cp_rundir_verify_fcd(const char *path, long steps, double step_s, double end
             char *end;
             double t = strtod(p + 16, &end);
             if (end == p + 16 || *end != '"' || ts_open ||
-                (count > 0 && fabs(t - prev_t - step_s) > tol_s)) {
+                (count > 0 && fabs(t - prev_t - period_s) > tol_s)) {
                 bad = 1;
                 snprintf(why, sizeof why, "timestep %.3f at line %ld does not follow %.3f",
                          t, lineno, prev_t);
             }
-            ts_open = strcmp(line + len - 2, "/>") != 0;
+            ts_open = len < 2 || strcmp(line + len - 2, "/>") != 0;
             prev_t = t;
             count++;
             in_body = 1;
@@ -390,21 +408,37 @@ int cp_rundir_verify_fcd(const char *path, long steps, double step_s, double end
             snprintf(why, sizeof why, "line %ld is not a complete element", lineno);
         }
     }
-    int rerr = ferror(f);
+    int zerr = Z_OK;
+    if (!bad && len < 0) {
+        gzerror(f, &zerr);
+    }
     free(line);
-    fclose(f);
-    if (!bad && rerr) {
-        return cp_diag_set(d, CP_ERR, path, 0, "cannot read SUMO's FCD");
+    gzclose(f);
+    if (zerr == Z_ERRNO || zerr == Z_MEM_ERROR) {
+        return cp_diag_set(d, CP_ERR, path, 0, "cannot read SUMO's FCD%s",
+                           zerr == Z_MEM_ERROR ? ": out of memory" : "");
+    }
+    if (!bad && zerr != Z_OK) {
+        bad = 1;
+        snprintf(why, sizeof why, "its gzip stream is cut or corrupt after line %ld", lineno);
     }
     if (!bad && !closed) {
         bad = 1;
         snprintf(why, sizeof why, "it does not end with </fcd-export>");
     }
-    if (!bad && count != steps) {
+    /* SUMO writes the steps at 0, every, 2 every, ... below steps */
+    long want = steps > 0 ? (steps + every - 1) / every : 0;
+    if (!bad && count != want) {
         bad = 1;
-        snprintf(why, sizeof why, "it holds %ld timesteps, the run made %ld", count, steps);
+        if (every > 1) {
+            snprintf(why, sizeof why, "it holds %ld timesteps, the run made %ld steps: %ld "
+                     "timesteps of every %ld", count, steps, want, every);
+        } else {
+            snprintf(why, sizeof why, "it holds %ld timesteps, the run made %ld", count, steps);
+        }
     }
-    if (!bad && count > 0 && fabs(prev_t - (end_s - step_s)) > tol_s) {
+    double last_s = end_s - step_s - (double)((steps - 1) % every) * step_s;
+    if (!bad && count > 0 && fabs(prev_t - last_s) > tol_s) {
         bad = 1;
         snprintf(why, sizeof why, "its last timestep is %.3f s, the run ended at %.3f s",
                  prev_t, end_s);

@@ -44,11 +44,14 @@ int cp_rundir_close(FILE *f, const char *path, cp_diag *d);
 /* Writes j to path (jansson flags), every write and the close checked. */
 int cp_rundir_write_json(const json_t *j, const char *path, size_t flags, cp_diag *d);
 
-/* Checks SUMO's FCD at path: it ends with </fcd-export> after a complete last timestep, it
-** holds exactly `steps` timesteps `step_s` apart, and the last one is at end_s - step_s (SUMO
-** writes the state at the start of each step). CP_ERR with d saying what is wrong. Streams
-** the file (no DOM). */
-int cp_rundir_verify_fcd(const char *path, long steps, double step_s, double end_s,
+/* Checks SUMO's FCD at path (plain, or gzip as SUMO writes a name ending in .gz): it ends
+** with </fcd-export> after a complete last timestep, and holds the timesteps SUMO writes for
+** a run of `steps` steps of step_s sampled every `every` steps (1: all; SUMO's
+** --device.fcd.period), i.e. ceil(steps / every) timesteps every * step_s apart from 0, the
+** last at the last sampled start of a step before end_s (SUMO writes the state at the start
+** of each step). A cut or corrupt gzip stream is incomplete too. CP_ERR with d saying what is
+** wrong. Streams the file (no DOM). */
+int cp_rundir_verify_fcd(const char *path, long steps, double step_s, long every, double end_s,
                          cp_diag *d);
 
 /* Checks SUMO's log at path: it ends with SUMO's "Simulation ended at time: ..." report

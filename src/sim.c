@@ -645,12 +645,12 @@ static int tick(sim *s, double t_s, cp_diag *d) {
 
 static int open_sumo(sim *s, cp_diag *d) {
     const cp_config *c = s->cfg;
-    char seed[32], step[32], fcd[CP_CFG_STR_MAX + 16], log[CP_CFG_STR_MAX + 16];
+    char seed[32], step[32], fcd[CP_CFG_STR_MAX + 16], log[CP_CFG_STR_MAX + 16], period[32];
     s->res->sumo_seed = cp_rng_mix64(c->traffic.seed ^ cp_rng_stream(CP_RNG_SUMO_SEED, 0)) %
                         2147483647ULL;
     snprintf(seed, sizeof seed, "%llu", s->res->sumo_seed);
     snprintf(step, sizeof step, "%.17g", c->run.step_s);
-    snprintf(fcd, sizeof fcd, "%s/fcd.xml", s->opts->out_dir);
+    snprintf(fcd, sizeof fcd, "%s/%s", s->opts->out_dir, cp_config_fcd_name(c));
     snprintf(log, sizeof log, "%s/sumo.log", s->opts->out_dir);
     const char *argv[64];
     int argc = 0;
@@ -672,6 +672,13 @@ static int open_sumo(sim *s, cp_diag *d) {
         argv[argc++] = "ctrl,ctrl_id,svis_front,svis_second,svis_left,svis_right";
         argv[argc++] = "--precision";
         argv[argc++] = "6";
+        if (cp_config_fcd_every(c) > 1) {
+            /* sampled FCD (docs/FCD.md): the exact multiple of the step SUMO counts in */
+            snprintf(period, sizeof period, "%.17g",
+                     (double)cp_config_fcd_every(c) * c->run.step_s);
+            argv[argc++] = "--device.fcd.period";
+            argv[argc++] = period;
+        }
     }
     /* scenario.sumo_args: split on spaces into a copy the argv points into */
     char extra[CP_CFG_STR_MAX];

@@ -320,6 +320,42 @@ static void test_documented_ranges_are_accepted(void **state) {
     assert_non_null(strstr(d.msg, "exceeds the 1e6 s"));
 }
 
+/* run.fcd_format and run.fcd_period_s (docs/FCD.md): the file name, the period in steps, and a
+** period that is no whole number of steps refused before SUMO starts. */
+static void test_fcd_keys(void **state) {
+    (void)state;
+    cp_config c;
+    cp_diag d;
+    cp_config_defaults(&c);
+    assert_string_equal(cp_config_fcd_name(&c), "fcd.xml");
+    assert_int_equal(cp_config_fcd_every(&c), 1);
+    assert_int_equal(cp_config_set(&c, "run.fcd_format=gz", &d), CP_OK);
+    assert_string_equal(cp_config_fcd_name(&c), "fcd.xml.gz");
+    assert_int_equal(cp_config_set(&c, "run.fcd_format=zip", &d), CP_EINVAL);
+    assert_non_null(strstr(d.msg, "not one of xml, gz"));
+    assert_int_equal(cp_config_set(&c, "run.fcd_period_s=1", &d), CP_OK);
+    assert_int_equal(cp_config_validate(&c, &d), CP_OK);
+    assert_int_equal(cp_config_fcd_every(&c), 10);
+    /* 0.3 is not exactly 3 * 0.1 in binary: still 3 steps */
+    assert_int_equal(cp_config_set(&c, "run.fcd_period_s=0.3", &d), CP_OK);
+    assert_int_equal(cp_config_validate(&c, &d), CP_OK);
+    assert_int_equal(cp_config_fcd_every(&c), 3);
+    /* the step itself is every step */
+    assert_int_equal(cp_config_set(&c, "run.fcd_period_s=0.1", &d), CP_OK);
+    assert_int_equal(cp_config_validate(&c, &d), CP_OK);
+    assert_int_equal(cp_config_fcd_every(&c), 1);
+    const char *bad[] = {"run.fcd_period_s=0.15", "run.fcd_period_s=0.05",
+                         "run.fcd_period_s=1e-9", "run.fcd_period_s=1.0001"};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        assert_int_equal(cp_config_set(&c, bad[i], &d), CP_OK);
+        assert_int_equal(cp_config_validate(&c, &d), CP_EINVAL);
+        assert_non_null(strstr(d.msg, "not a whole number of run.step_s"));
+    }
+    assert_int_equal(cp_config_set(&c, "run.fcd_period_s=-1", &d), CP_EINVAL);
+    assert_int_equal(cp_config_set(&c, "run.fcd_period_s=nan", &d), CP_EINVAL);
+    assert_int_equal(cp_config_set(&c, "run.fcd_period_s=inf", &d), CP_EINVAL);
+}
+
 static void test_missing_file(void **state) {
     (void)state;
     cp_config c;
@@ -427,6 +463,7 @@ int main(void) {
         cmocka_unit_test(test_not_regular_or_too_large),
         cmocka_unit_test(test_documented_ranges_are_accepted),
         cmocka_unit_test(test_lc_reading_keys),
+        cmocka_unit_test(test_fcd_keys),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -7,6 +7,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include "rundir.h"
 
@@ -38,8 +39,8 @@ static int teardown(void **state) {
     return 0;
 }
 
-/* An FCD of n timesteps 0.1 s apart, two vehicles each, as SUMO writes it. */
-static void fcd_text(char *buf, size_t cap, int n, int closed) {
+/* An FCD of n timesteps dt_s apart, two vehicles each, as SUMO writes it. */
+static void fcd_text_dt(char *buf, size_t cap, int n, int closed, double dt_s) {
     size_t k = (size_t)snprintf(buf, cap,
                                 "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\n<!-- generated on "
                                 "x by Eclipse SUMO\n<configuration>\n-->\n\n<fcd-export>\n");
@@ -49,11 +50,37 @@ static void fcd_text(char *buf, size_t cap, int n, int closed) {
                               "        <vehicle id=\"a\" x=\"1.0\" speed=\"2.0\"/>\n"
                               "        <vehicle id=\"b\" x=\"3.0\" speed=\"2.0\"/>\n"
                               "    </timestep>\n",
-                              0.1 * i);
+                              dt_s * i);
     }
     if (closed) {
         snprintf(buf + k, cap - k, "</fcd-export>\n");
     }
+}
+
+static void fcd_text(char *buf, size_t cap, int n, int closed) {
+    fcd_text_dt(buf, cap, n, closed, 0.1);
+}
+
+/* Writes the first len bytes of text gzip-compressed to g_root/name, then keeps only the
+** first keep bytes of the compressed file (keep < 0: all of it). */
+static void put_gz(const char *name, const char *text, long keep) {
+    char p[256];
+    path_of(p, sizeof p, name);
+    gzFile g = gzopen(p, "wb");
+    assert_non_null(g);
+    assert_int_equal(gzputs(g, text), (int)strlen(text));
+    assert_int_equal(gzclose(g), Z_OK);
+    if (keep >= 0) {
+        assert_int_equal(truncate(p, keep), 0);
+    }
+}
+
+static long file_size(const char *name) {
+    char p[256];
+    path_of(p, sizeof p, name);
+    struct stat st;
+    assert_int_equal(stat(p, &st), 0);
+    return (long)st.st_size;
 }
 
 static void test_verify_fcd(void **state) {
@@ -64,42 +91,125 @@ static void test_verify_fcd(void **state) {
     cp_diag d;
     fcd_text(text, sizeof text, 50, 1);
     put("fcd.xml", text);
-    assert_int_equal(cp_rundir_verify_fcd(p, 50, 0.1, 5.0, &d), CP_OK);
+    assert_int_equal(cp_rundir_verify_fcd(p, 50, 0.1, 1, 5.0, &d), CP_OK);
     /* a step count or end time that does not match */
-    assert_int_equal(cp_rundir_verify_fcd(p, 51, 0.1, 5.1, &d), CP_ERR);
+    assert_int_equal(cp_rundir_verify_fcd(p, 51, 0.1, 1, 5.1, &d), CP_ERR);
     assert_non_null(strstr(d.msg, "50 timesteps"));
-    assert_int_equal(cp_rundir_verify_fcd(p, 50, 0.1, 6.0, &d), CP_ERR);
+    assert_int_equal(cp_rundir_verify_fcd(p, 50, 0.1, 1, 6.0, &d), CP_ERR);
     /* no closing element */
     fcd_text(text, sizeof text, 50, 0);
     put("fcd.xml", text);
-    assert_int_equal(cp_rundir_verify_fcd(p, 50, 0.1, 5.0, &d), CP_ERR);
+    assert_int_equal(cp_rundir_verify_fcd(p, 50, 0.1, 1, 5.0, &d), CP_ERR);
     assert_non_null(strstr(d.msg, "</fcd-export>"));
     /* cut mid-element */
     fcd_text(text, sizeof text, 50, 1);
     text[strlen(text) / 2] = '\0';
     put("fcd.xml", text);
-    assert_int_equal(cp_rundir_verify_fcd(p, 50, 0.1, 5.0, &d), CP_ERR);
+    assert_int_equal(cp_rundir_verify_fcd(p, 50, 0.1, 1, 5.0, &d), CP_ERR);
     /* a hole in the middle (bytes lost between two writes), the end intact */
     fcd_text(text, sizeof text, 50, 1);
     size_t len = strlen(text);
     memmove(text + len / 3, text + len / 3 + 1000, len - len / 3 - 1000 + 1);
     put("fcd.xml", text);
-    assert_int_equal(cp_rundir_verify_fcd(p, 50, 0.1, 5.0, &d), CP_ERR);
+    assert_int_equal(cp_rundir_verify_fcd(p, 50, 0.1, 1, 5.0, &d), CP_ERR);
     /* a hole of exactly one timestep's lines */
     fcd_text(text, sizeof text, 50, 1);
     char *ts = strstr(text, "<timestep time=\"2.000\">");
     char *next = strstr(ts, "<timestep time=\"2.100\">");
     memmove(ts, next, strlen(next) + 1);
     put("fcd.xml", text);
-    assert_int_equal(cp_rundir_verify_fcd(p, 49, 0.1, 5.0, &d), CP_ERR);
+    assert_int_equal(cp_rundir_verify_fcd(p, 49, 0.1, 1, 5.0, &d), CP_ERR);
     assert_non_null(strstr(d.msg, "does not follow"));
     /* missing */
     remove(p);
-    assert_int_equal(cp_rundir_verify_fcd(p, 50, 0.1, 5.0, &d), CP_ERR);
+    assert_int_equal(cp_rundir_verify_fcd(p, 50, 0.1, 1, 5.0, &d), CP_ERR);
     /* an interrupted run at t = 0: no timestep at all */
     fcd_text(text, sizeof text, 0, 1);
     put("fcd.xml", text);
-    assert_int_equal(cp_rundir_verify_fcd(p, 0, 0.1, 0.0, &d), CP_OK);
+    assert_int_equal(cp_rundir_verify_fcd(p, 0, 0.1, 1, 0.0, &d), CP_OK);
+}
+
+/* SUMO's fcd.xml.gz (run.fcd_format = gz): read through zlib, and a cut or corrupt stream is
+** incomplete wherever it is cut, even after a whole row or inside the CRC trailer. */
+static void test_verify_fcd_gz(void **state) {
+    (void)state;
+    static char text[1 << 16];
+    char p[256];
+    path_of(p, sizeof p, "fcd.xml.gz");
+    cp_diag d;
+    fcd_text(text, sizeof text, 50, 1);
+    put_gz("fcd.xml.gz", text, -1);
+    assert_int_equal(cp_rundir_verify_fcd(p, 50, 0.1, 1, 5.0, &d), CP_OK);
+    /* a wrong count */
+    assert_int_equal(cp_rundir_verify_fcd(p, 51, 0.1, 1, 5.1, &d), CP_ERR);
+    assert_non_null(strstr(d.msg, "holds 50 timesteps"));
+    /* cut: halfway, one byte short, inside the 8-byte trailer (CRC and size) */
+    long full = file_size("fcd.xml.gz");
+    const long cuts[] = {full / 2, full - 1, full - 4, full - 8, 10};
+    for (size_t i = 0; i < sizeof cuts / sizeof cuts[0]; i++) {
+        put_gz("fcd.xml.gz", text, cuts[i]);
+        assert_int_equal(cp_rundir_verify_fcd(p, 50, 0.1, 1, 5.0, &d), CP_ERR);
+        assert_non_null(strstr(d.msg, "incomplete"));
+    }
+    /* the whole text compressed but the XML itself cut after a whole timestep: no end tag */
+    fcd_text(text, sizeof text, 50, 0);
+    put_gz("fcd.xml.gz", text, -1);
+    assert_int_equal(cp_rundir_verify_fcd(p, 50, 0.1, 1, 5.0, &d), CP_ERR);
+    assert_non_null(strstr(d.msg, "</fcd-export>"));
+    /* one byte of the compressed data changed: the CRC (or inflate) catches it */
+    fcd_text(text, sizeof text, 50, 1);
+    put_gz("fcd.xml.gz", text, -1);
+    FILE *f = fopen(p, "r+b");
+    assert_non_null(f);
+    assert_int_equal(fseek(f, full / 2, SEEK_SET), 0);
+    int c = fgetc(f);
+    assert_int_equal(fseek(f, full / 2, SEEK_SET), 0);
+    fputc(c ^ 0x5a, f);
+    assert_int_equal(fclose(f), 0);
+    assert_int_equal(cp_rundir_verify_fcd(p, 50, 0.1, 1, 5.0, &d), CP_ERR);
+    /* an empty file and one that is not gzip (read as it is) */
+    put("fcd.xml.gz", "");
+    assert_int_equal(cp_rundir_verify_fcd(p, 50, 0.1, 1, 5.0, &d), CP_ERR);
+    put("fcd.xml.gz", text);
+    assert_int_equal(cp_rundir_verify_fcd(p, 50, 0.1, 1, 5.0, &d), CP_OK);
+}
+
+/* A sampled FCD (run.fcd_period_s, SUMO's --device.fcd.period): every-th step from 0. */
+static void test_verify_fcd_sampled(void **state) {
+    (void)state;
+    static char text[1 << 16];
+    char p[256];
+    path_of(p, sizeof p, "fcd.xml.gz");
+    cp_diag d;
+    /* 50 steps of 0.1 s sampled every 10: 0, 1, 2, 3, 4 */
+    fcd_text_dt(text, sizeof text, 5, 1, 1.0);
+    put_gz("fcd.xml.gz", text, -1);
+    assert_int_equal(cp_rundir_verify_fcd(p, 50, 0.1, 10, 5.0, &d), CP_OK);
+    /* 45 steps give 0..4 too (the last sampled step is 4.0 of the steps at 0..4.4) */
+    assert_int_equal(cp_rundir_verify_fcd(p, 45, 0.1, 10, 4.5, &d), CP_OK);
+    /* 41 steps too; 40 steps only 0..3; 51 steps 0..5 */
+    assert_int_equal(cp_rundir_verify_fcd(p, 41, 0.1, 10, 4.1, &d), CP_OK);
+    assert_int_equal(cp_rundir_verify_fcd(p, 40, 0.1, 10, 4.0, &d), CP_ERR);
+    assert_int_equal(cp_rundir_verify_fcd(p, 51, 0.1, 10, 5.1, &d), CP_ERR);
+    assert_non_null(strstr(d.msg, "timesteps of every 10"));
+    /* the same file read as unsampled, or sampled with another period */
+    assert_int_equal(cp_rundir_verify_fcd(p, 5, 0.1, 1, 0.5, &d), CP_ERR);
+    assert_int_equal(cp_rundir_verify_fcd(p, 25, 0.1, 5, 2.5, &d), CP_ERR);
+    assert_non_null(strstr(d.msg, "does not follow"));
+    /* a sampled file with a step lost */
+    fcd_text_dt(text, sizeof text, 5, 1, 1.0);
+    char *ts = strstr(text, "<timestep time=\"2.000\">");
+    char *next = strstr(ts, "<timestep time=\"3.000\">");
+    memmove(ts, next, strlen(next) + 1);
+    put("fcd.xml", text);
+    path_of(p, sizeof p, "fcd.xml");
+    assert_int_equal(cp_rundir_verify_fcd(p, 50, 0.1, 10, 5.0, &d), CP_ERR);
+    /* a truncated sampled .gz */
+    path_of(p, sizeof p, "fcd.xml.gz");
+    fcd_text_dt(text, sizeof text, 5, 1, 1.0);
+    put_gz("fcd.xml.gz", text, -1);
+    put_gz("fcd.xml.gz", text, file_size("fcd.xml.gz") - 3);
+    assert_int_equal(cp_rundir_verify_fcd(p, 50, 0.1, 10, 5.0, &d), CP_ERR);
 }
 
 static void test_verify_log(void **state) {
@@ -227,6 +337,8 @@ static void test_place(void **state) {
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup_teardown(test_verify_fcd, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_verify_fcd_gz, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_verify_fcd_sampled, setup, teardown),
         cmocka_unit_test_setup_teardown(test_verify_log, setup, teardown),
         cmocka_unit_test_setup_teardown(test_close_sees_failed_write, setup, teardown),
         cmocka_unit_test_setup_teardown(test_check, setup, teardown),

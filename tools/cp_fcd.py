@@ -21,11 +21,20 @@ ctrl / ctrl_id.
 A file that is not a whole FCD is refused (FcdError, a ValueError) rather than read in
 part: it must end with </fcd-export> (a run cut off, or a copy cut short, does not) and hold no NUL
 byte (binary data).
+
+The FCD may be compressed (run.fcd_format = gz: SUMO writes fcd.xml.gz) and sampled
+(run.fcd_period_s: a timestep every period, not every step); see docs/FCD.md. open_fcd()
+opens both layouts by their first bytes (gzip's magic 1f 8b), so a renamed file reads too; a
+.gz cut short or corrupt is refused like a cut fcd.xml. run_fcd() finds a run folder's FCD
+under either name; every tool that reads a run's FCD goes through these two.
 """
 
 import configparser
+import gzip
+import io
 import os
 import re
+import zlib
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -52,10 +61,64 @@ class FcdError(ValueError):
 
 
 _END = b"</fcd-export>"
+_GZIP_MAGIC = b"\x1f\x8b"
+FCD_NAMES = ("fcd.xml", "fcd.xml.gz")  # run.fcd_format = xml, gz
+
+
+def is_gzip(path):
+    """True when the file starts with gzip's magic bytes."""
+    with open(path, "rb") as f:
+        return f.read(2) == _GZIP_MAGIC
+
+
+class _GzipErrors(io.RawIOBase):
+    """Wraps a GzipFile so that a cut or corrupt stream raises FcdError naming the file."""
+
+    def __init__(self, path):
+        super().__init__()
+        self._path = path
+        self._g = gzip.open(path, "rb")
+
+    def readable(self):
+        return True
+
+    def readinto(self, b):
+        try:
+            return self._g.readinto(b)
+        except (EOFError, gzip.BadGzipFile, zlib.error) as e:
+            raise FcdError("%s: truncated or corrupt gzip FCD (%s: the run or the copy was "
+                           "cut off)" % (self._path, e)) from None
+
+    def close(self):
+        self._g.close()
+        super().close()
+
+
+def open_fcd(path, text=False):
+    """Opens an FCD file, plain or gzip (by its magic bytes), for reading: a binary stream,
+    or with text=True a UTF-8 text stream. Reading a cut or corrupt .gz raises FcdError."""
+    if is_gzip(path):
+        f = io.BufferedReader(_GzipErrors(path), CHUNK_BYTES)
+    else:
+        f = open(path, "rb")
+    return io.TextIOWrapper(f, encoding="utf-8", errors="replace") if text else f
+
+
+def run_fcd(run_dir):
+    """The FCD of a run folder: RUN_DIR/fcd.xml or RUN_DIR/fcd.xml.gz, or None."""
+    for name in FCD_NAMES:
+        p = os.path.join(run_dir, name)
+        if os.path.isfile(p):
+            return p
+    return None
 
 
 def check_complete(path):
-    """Raises FcdError unless the file ends with </fcd-export> (trailing space allowed)."""
+    """Raises FcdError unless the file ends with </fcd-export> (trailing space allowed).
+    A plain file is checked from its end at once; a .gz (not seekable to its end) as it is
+    read, by _chunks."""
+    if is_gzip(path):
+        return
     with open(path, "rb") as f:
         f.seek(0, os.SEEK_END)
         size = f.tell()
@@ -67,12 +130,19 @@ def check_complete(path):
 
 
 def _chunks(path):
-    """Yields line-aligned byte chunks of the file (each ends with a newline)."""
-    with open(path, "rb") as f:
+    """Yields line-aligned byte chunks of the file (each ends with a newline); raises
+    FcdError at the end when the last of them does not end with </fcd-export>."""
+    with open_fcd(path) as f:
         tail = b""
+        last = b""
         while True:
             block = f.read(CHUNK_BYTES)
             if not block:
+                if tail.strip():
+                    last = tail
+                if not last.rstrip().endswith(_END):
+                    raise FcdError("%s: truncated FCD (it does not end with </fcd-export>: "
+                                   "the run or the copy was cut off)" % path)
                 if tail:
                     yield tail + b"\n"
                 return
@@ -81,7 +151,10 @@ def _chunks(path):
             if cut < 0:
                 tail = block
                 continue
-            yield block[:cut + 1]
+            piece = block[:cut + 1]
+            if piece.strip():
+                last = piece[-4096:]
+            yield piece
             tail = block[cut + 1:]
 
 
@@ -376,11 +449,12 @@ class Fcd:
 
 
 def run_files(run_dir):
-    """Returns (fcd path, config path or None) of a run folder; raises if no fcd.xml."""
-    fcd = os.path.join(run_dir, "fcd.xml")
-    if not os.path.isfile(fcd):
-        raise FileNotFoundError("%s: no fcd.xml (was the run made with run.fcd = false?)"
-                                % run_dir)
+    """Returns (fcd path, config path or None) of a run folder; raises if it has neither
+    fcd.xml nor fcd.xml.gz."""
+    fcd = run_fcd(run_dir)
+    if fcd is None:
+        raise FileNotFoundError("%s: no fcd.xml or fcd.xml.gz (was the run made with run.fcd "
+                                "= false?)" % run_dir)
     cfg = os.path.join(run_dir, "config.ini")
     return fcd, (cfg if os.path.isfile(cfg) else None)
 
@@ -412,7 +486,7 @@ def type_lengths(config_path):
 
 
 def load_run(run_dir, force_general=False):
-    """Reads a run folder's fcd.xml with lengths from its scenario; fills missing modes."""
+    """Reads a run folder's FCD (fcd.xml or fcd.xml.gz) with lengths from its scenario; fills missing modes."""
     fcd_path, cfg = run_files(run_dir)
     f = Fcd(fcd_path, force_general)
     f.set_lengths(type_lengths(cfg))
