@@ -446,6 +446,17 @@ int sv_type_exists(sv_sim *s, const char *type, int *exists) {
     });
 }
 
+int sv_type_ids(sv_sim *s, char (*ids)[SV_ID_MAX], size_t cap, size_t *n) {
+    return sv_guard(s, [&] {
+        const std::vector<std::string> all = lib::VehicleType::getIDList();
+        *n = all.size();
+        for (size_t i = 0; i < all.size() && i < cap; i++) {
+            std::snprintf(ids[i], SV_ID_MAX, "%s", all[i].c_str());
+        }
+        return all.size() > cap ? CP_ERANGE : CP_OK;
+    });
+}
+
 int sv_get_param(sv_sim *s, const char *id, const char *key, char *buf, size_t cap) {
     return sv_guard(s, [&] {
         std::snprintf(buf, cap, "%s", lib::Vehicle::getParameter(id, key).c_str());

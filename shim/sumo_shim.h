@@ -147,6 +147,11 @@ int sv_set_type(sv_sim *s, const char *id, const char *type);
 /* *exists = 1 when the loaded scenario defines vehicle type `type`, else 0. */
 int sv_type_exists(sv_sim *s, const char *type, int *exists);
 
+/* The ids of every vehicle type SUMO knows now (its DEFAULT_* types included; a route
+** file's vTypes are read with its first --route-steps chunk). CP_ERANGE when more than cap:
+** *n is then the full count and the first cap are written. */
+int sv_type_ids(sv_sim *s, char (*ids)[SV_ID_MAX], size_t cap, size_t *n);
+
 /* Reads a generic vehicle parameter ("" when it is not set). */
 int sv_get_param(sv_sim *s, const char *id, const char *key, char *buf, size_t cap);
 

@@ -113,6 +113,20 @@ static json_t *summary_json(const cp_config *c, const cp_run_result *r, int inte
     json_object_set_new(by, "chv", json_integer(r->n_chv));
     json_object_set_new(by, "thv", json_integer(r->n_thv));
     json_object_set_new(j, "vehicles_by_kind", by);
+    /* issue 18: each role (THV, CHV, AV, CAV, CAVu, CAVu-LC), lane leaders left out; with
+    ** [vtypes] several automated functionalities may drive in one run, "functionality"
+    ** above being the one drawn ones get */
+    json_t *roles = json_object();
+    for (int k = 0; k < CP_ROLE_COUNT; k++) {
+        json_object_set_new(roles, cp_role_names[k], json_integer(r->n_role[k]));
+    }
+    json_object_set_new(j, "vehicles_by_role", roles);
+    json_t *vt = json_object(); /* the [vtypes] mapping as configured, {} without one */
+    for (int k = 0; k < c->vtypes.n; k++) {
+        json_object_set_new(vt, c->vtypes.e[k].id,
+                            json_string(cp_role_names[c->vtypes.e[k].role]));
+    }
+    json_object_set_new(j, "vtypes", vt);
     json_object_set_new(j, "collisions", json_integer(r->collisions));
     json_object_set_new(j, "insertion_refused", json_integer(r->insertion_refused));
     json_object_set_new(j, "steps", json_integer(r->steps));
@@ -175,18 +189,40 @@ static void print_table(const cp_config *c, const cp_run_result *r, const char *
            r->sumo_seed);
     printf("  %-28s %d (%d leaders, %d automated, %d CHV, %d THV)\n", "vehicles", r->vehicles,
            r->n_leaders, r->n_auto, r->n_chv, r->n_thv);
+    printf("  %-28s", "vehicles by role");
+    for (int k = 0; k < CP_ROLE_COUNT; k++) {
+        printf("%s %s %d", k ? "," : "", cp_role_names[k], r->n_role[k]);
+    }
+    printf("\n");
     printf("  %-28s %.1f s in %.2f s wall (%.0fx real time)\n", "simulated", r->sim_time_s,
            r->wall_time_s, r->wall_time_s > 0 ? r->sim_time_s / r->wall_time_s : 0.0);
     printf("  %-28s %d\n", "collisions", r->collisions);
-    printf("  %-28s ACC %.1f %%, CACC %.1f %%, CACCu %.1f %%\n", "automated time in mode",
-           100 * r->mode_share[0], 100 * r->mode_share[1], 100 * r->mode_share[2]);
-    printf("  %-28s %.1f %% (automated vehicle time in CACC or CACCu)\n",
-           "platooning utilisation",
-           100 * summary_number(summary, "metrics.cav.platooning_utilization"));
+    /* no automated vehicle (or none counted): the shares and the utilisation are n/a, not
+    ** "nan %" */
+    double util = summary_number(summary, "metrics.cav.platooning_utilization");
+    if (r->n_auto > 0 && !isnan(util)) {
+        printf("  %-28s ACC %.1f %%, CACC %.1f %%, CACCu %.1f %%\n", "automated time in mode",
+               100 * r->mode_share[0], 100 * r->mode_share[1], 100 * r->mode_share[2]);
+        printf("  %-28s %.1f %% (automated vehicle time in CACC or CACCu)",
+               "platooning utilisation", 100 * util);
+        for (int k = CP_ROLE_AV; k < CP_ROLE_COUNT; k++) {
+            char key[64];
+            snprintf(key, sizeof key, "metrics.by_role.%s.platooning_utilization",
+                     cp_role_names[k]);
+            double u = summary_number(summary, key);
+            if (r->n_role[k] > 0 && !isnan(u) && r->n_role[k] < r->n_auto) {
+                printf("; %s %.1f %%", cp_role_names[k], 100 * u); /* mixed runs only */
+            }
+        }
+        printf("\n");
+    } else {
+        printf("  %-28s n/a (no automated vehicle)\n", "automated time in mode");
+        printf("  %-28s n/a (no automated vehicle)\n", "platooning utilisation");
+    }
     printf("  %-28s %.0f (%.0f misidentified)\n", "SVIS identifications",
            summary_number(summary, "svis.identifications"),
            summary_number(summary, "svis.misidentifications"));
-    if (c->cav.functionality == CP_FUNC_CAVU_LC) {
+    if (c->cav.functionality == CP_FUNC_CAVU_LC || r->n_role[CP_ROLE_CAVU_LC] > 0) {
         /* issue 16: the changes, the platoons they formed, and what held the others */
         printf("  %-28s %.0f (%.0f requested), %.0f joined a platoon within 10 s, "
                "%.0f s platooning after\n", "lane changes",
@@ -208,8 +244,13 @@ static void print_table(const cp_config *c, const cp_run_result *r, const char *
     } else {
         printf("  %-28s %.0f\n", "lane changes", summary_number(summary, "lane_changes.total"));
     }
-    printf("  %-28s automated %.2f / all %.2f m/s^2, fuel all %.2f L/100 km\n", "accel RMS",
-           summary_number(summary, "metrics.cav.accel_rms_mps2"),
+    char cav_rms[32] = "n/a";
+    if (r->n_auto > 0 && !isnan(summary_number(summary, "metrics.cav.accel_rms_mps2"))) {
+        snprintf(cav_rms, sizeof cav_rms, "%.2f",
+                 summary_number(summary, "metrics.cav.accel_rms_mps2"));
+    }
+    printf("  %-28s automated %s / all %.2f m/s^2, fuel all %.2f L/100 km\n", "accel RMS",
+           cav_rms,
            summary_number(summary, "metrics.all.accel_rms_mps2"),
            summary_number(summary, "metrics.all.fuel_l_per_100km"));
     printf("  %-28s %.3g m/s\n", "speed tracking max error", r->speed_tracking_max_error_mps);

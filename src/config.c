@@ -33,6 +33,11 @@
 #include "svis.h"
 #include "v2v.h"
 
+/* an automated role minus CP_ROLE_AV is its functionality (fleet.h) */
+_Static_assert(CP_ROLE_CAV - CP_ROLE_AV == CP_FUNC_CAV && CP_ROLE_CAVU - CP_ROLE_AV == CP_FUNC_CAVU &&
+                   CP_ROLE_CAVU_LC - CP_ROLE_AV == CP_FUNC_CAVU_LC,
+               "roles and functionalities in the same order");
+
 const char *const cp_functionality_names[] = {"AV", "CAV", "CAVu", "CAVu-LC", NULL};
 const char *const cp_leader_source_names[] = {"ngsim", "csv", "field", NULL};
 const char *const cp_controller_names[] = {"cavplatoon", "sumo-cacc", NULL};
@@ -514,8 +519,69 @@ static int preset_key(const cp_config *c, const key_def *k) {
 
 /* Sets one key from its text. `file` and `line` locate it for the error message;
 ** base_file (NULL for --set) anchors relative paths. */
+/* A [vtypes] id that the INI reader reads back as the same key: SUMO ids may hold almost
+** anything, an INI key cannot hold '=', ':', a comment start, brackets or spaces. */
+static const char *vtype_id_unsafe(const char *id) {
+    if (id[0] == '\0') {
+        return "is empty";
+    }
+    if (strlen(id) >= CP_VTYPE_ID_MAX) {
+        return "is longer than 63 characters (the longest id the SUMO coupling handles)";
+    }
+    for (const char *q = id; *q != '\0'; q++) {
+        unsigned char ch = (unsigned char)*q;
+        if (ch <= 0x20 || ch == 0x7f || strchr("=:;#[]", ch) != NULL) {
+            return "contains a space, a control character or one of = : ; # [ ] (not an "
+                   "INI key)";
+        }
+    }
+    return NULL;
+}
+
+/* One [vtypes] key: `name` is a vType id of the route files, `value` its role. A second
+** entry for the same id is an error in a file; from --set it replaces the file's. */
+static int set_vtype(cp_config *c, const char *name, const char *value, const char *file,
+                     int line, const char *base_file, cp_diag *d) {
+    cp_vtypes *m = &c->vtypes;
+    const char *why = vtype_id_unsafe(name);
+    if (why != NULL) {
+        return cp_diag_set(d, CP_EINVAL, file, line, "[vtypes] vType id '%.80s' %s", name, why);
+    }
+    int role = -1;
+    for (int i = 0; cp_role_names[i] != NULL; i++) {
+        if (strcmp(cp_role_names[i], value) == 0) {
+            role = i;
+        }
+    }
+    if (role < 0) {
+        return cp_diag_set(d, CP_EINVAL, file, line, "[vtypes] %s = '%.80s' is not one of THV, "
+                           "CHV, AV, CAV, CAVu, CAVu-LC, draw", name, value);
+    }
+    cp_vtype_entry *e = (cp_vtype_entry *)cp_vtypes_find(m, name);
+    if (e != NULL && base_file != NULL) {
+        return cp_diag_set(d, CP_EINVAL, file, line, "vtypes.%s is set twice", name);
+    }
+    if (e == NULL) {
+        if (m->n == CP_VTYPES_MAX) {
+            return cp_diag_set(d, CP_EINVAL, file, line, "[vtypes] maps more than %d vTypes",
+                               CP_VTYPES_MAX);
+        }
+        e = &m->e[m->n++];
+        snprintf(e->id, sizeof e->id, "%s", name);
+    }
+    e->role = role;
+    e->line = base_file != NULL ? line : 0;
+    if (base_file != NULL) {
+        snprintf(m->file, sizeof m->file, "%s", base_file);
+    }
+    return CP_OK;
+}
+
 static int set_value(cp_config *c, const char *section, const char *name, const char *value,
                      const char *file, int line, const char *base_file, cp_diag *d) {
+    if (strcmp(section, "vtypes") == 0) {
+        return set_vtype(c, name, value, file, line, base_file, d);
+    }
     int index = -1, section_known = 0;
     const key_def *k = find_key(section, name, &index, &section_known);
     if (k == NULL) {
@@ -659,8 +725,36 @@ typedef struct load_ctx {
     const char *path;
     cp_diag *d;
     int failed;
-    int line; /* inih counts lines for us only on failure; we keep our own */
+    int line; /* inih counts lines for us only on failure; we keep our own (read_line) */
+    const char *next;  /* the rest of the file's text */
+    int at_line_start; /* the next read starts a new line */
 } load_ctx;
+
+/* inih's line reader, fgets-like over the file's text: it counts lines, so that a handler
+** knows the line of the key it is given (Debian's libinih is built without
+** INI_HANDLER_LINENO). inih reads a long line in several calls; only the first counts. */
+static char *read_line(char *str, int num, void *stream) {
+    load_ctx *x = stream;
+    if (*x->next == '\0' || num < 2) {
+        return NULL;
+    }
+    if (x->at_line_start) {
+        x->line++;
+        x->at_line_start = 0;
+    }
+    int i = 0;
+    while (i < num - 1 && x->next[i] != '\0') {
+        char ch = x->next[i];
+        str[i++] = ch;
+        if (ch == '\n') {
+            x->at_line_start = 1;
+            break;
+        }
+    }
+    str[i] = '\0';
+    x->next += i;
+    return str;
+}
 
 static int on_ini_key(void *user, const char *section, const char *name,
                        const char *value) {
@@ -678,7 +772,7 @@ static int on_ini_key(void *user, const char *section, const char *name,
         x->failed = 1;
         return 0;
     }
-    if (set_value(x->c, section, name, value, x->path, 0, x->path, x->d) != CP_OK) {
+    if (set_value(x->c, section, name, value, x->path, x->line, x->path, x->d) != CP_OK) {
         x->failed = 1;
         return 0;
     }
@@ -786,8 +880,8 @@ int cp_config_load(cp_config *c, const char *path, cp_diag *d) {
     ini_inline_comment_prefixes = comment_prefixes;
     ini_start_comment_prefixes = comment_prefixes;
     ini_stop_on_first_error = true;
-    load_ctx x = {.c = c, .path = path, .d = d};
-    rc = ini_parse_string(text, on_ini_key, &x);
+    load_ctx x = {.c = c, .path = path, .d = d, .next = text, .at_line_start = 1};
+    rc = ini_parse_stream(read_line, &x, on_ini_key, &x);
     free(text);
     if (rc == 0) {
         return CP_OK;
@@ -837,6 +931,12 @@ long cp_config_fcd_every(const cp_config *c) {
 }
 
 int cp_config_validate(const cp_config *c, cp_diag *d) {
+    if (c->vtypes.n > 0 && c->traffic.source != CP_TRAFFIC_ROUTES) {
+        const cp_vtype_entry *e = &c->vtypes.e[0];
+        return cp_diag_set(d, CP_EINVAL, e->line > 0 ? c->vtypes.file : NULL, e->line,
+                           "[vtypes] maps the vTypes of route files (%s = %s): it needs "
+                           "traffic.source = routes", e->id, cp_role_names[e->role]);
+    }
     if (c->traffic.cav_share + c->traffic.chv_share > 1.0 + 1e-12) {
         return cp_diag_set(d, CP_EINVAL, NULL, 0,
                            "traffic.cav_share + traffic.chv_share = %g exceeds 1",
@@ -981,6 +1081,20 @@ int cp_config_write(const cp_config *c, FILE *f) {
         }
         fprintf(f, "  ; %s%s\n", k->doc,
                 c->set_[i] ? "" : preset_key(c, k) ? " (preset)" : " (default)");
+    }
+    /* [vtypes] has free keys: its doc is a comment block, then the entries */
+    fprintf(f, "\n[vtypes]\n"
+               "; Free keys, with traffic.source = routes: <vType id of the route files> = THV |\n"
+               "; CHV | AV | CAV | CAVu | CAVu-LC | draw, the role of every vehicle of that vType\n"
+               "; (draw: drawn at entry with traffic.cav_share of [cav] functionality and\n"
+               "; traffic.chv_share). Unmapped, our own vTypes keep their rule (THV drawn, THV_RAMP\n"
+               "; drawn human, CHV and CHV_RAMP CHV, AV, CAV, CAVu, CAVu-LC automated of that\n"
+               "; functionality); a vehicle of any other vType stops the run (exit 2, naming it).\n"
+               "; A mapped id the scenario lacks is exit 2 at file:line. A vType of the user's\n"
+               "; keeps its own models for human roles with [human] model = sumo (README \"Your\n"
+               "; own scenario\"). Default: empty.\n");
+    for (int i = 0; i < c->vtypes.n; i++) {
+        fprintf(f, "%s = %s\n", c->vtypes.e[i].id, cp_role_names[c->vtypes.e[i].role]);
     }
     return ferror(f) ? CP_EIO : CP_OK;
 }

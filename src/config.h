@@ -178,12 +178,18 @@ typedef struct cp_config {
     cp_faults_cfg faults;      /* [faults] */
     cp_field_cfg field;        /* [field], field.h */
     /* new sections go above this line */
+    cp_vtypes vtypes; /* [vtypes]: free keys, the user's vType ids (fleet.h); not in the
+                      ** schema table, which has one row per fixed key */
     /* which keys were set explicitly (by file or --set), indexed like the schema */
     unsigned char set_[128];
 } cp_config;
 
 /* Fills c with every default. */
 void cp_config_defaults(cp_config *c);
+
+/* [vtypes] (free keys: a vType id of the route files = a cp_role name) is read, checked
+** and written by the same functions as the schema's sections; cp_config_validate refuses
+** it unless traffic.source = routes. */
 
 /* Reads an INI file over c. Returns CP_OK, CP_EIO (unreadable, not a regular file or larger
 ** than CP_CONFIG_MAX_BYTES; d names the file) or CP_EINVAL (d names file:line and the key).

@@ -69,3 +69,88 @@ int cp_fleet_from_pattern(cp_kind *kinds, int n, const char *pattern) {
     }
     return CP_OK;
 }
+
+const char *const cp_role_names[] = {"THV", "CHV", "AV", "CAV", "CAVu", "CAVu-LC", "draw",
+                                     NULL};
+
+int cp_role_of(cp_kind kind, int func) {
+    switch (kind) {
+    case CP_KIND_THV:
+        return CP_ROLE_THV;
+    case CP_KIND_CHV:
+        return CP_ROLE_CHV;
+    case CP_KIND_AUTO:
+        return CP_ROLE_AV + func;
+    case CP_KIND_LEAD:
+    case CP_KIND_NONE:
+        break;
+    }
+    return -1;
+}
+
+const cp_vtype_entry *cp_vtypes_find(const cp_vtypes *m, const char *type) {
+    for (int i = 0; i < m->n; i++) {
+        if (strcmp(m->e[i].id, type) == 0) {
+            return &m->e[i];
+        }
+    }
+    return NULL;
+}
+
+/* Our vTypes a route file may use and their rule (CP_ROLE_DRAW: drawn). */
+static const struct {
+    const char *id;
+    int role;
+    int ramp;
+} ours[] = {
+    {"THV", CP_ROLE_DRAW, 0},     {"THV_RAMP", CP_ROLE_DRAW, 1}, {"CHV", CP_ROLE_CHV, 0},
+    {"CHV_RAMP", CP_ROLE_CHV, 1}, {"AV", CP_ROLE_AV, 0},         {"CAV", CP_ROLE_CAV, 0},
+    {"CAVu", CP_ROLE_CAVU, 0},    {"CAVu-LC", CP_ROLE_CAVU_LC, 0},
+};
+
+static int our_index(const char *type) {
+    for (size_t i = 0; i < sizeof ours / sizeof ours[0]; i++) {
+        if (strcmp(ours[i].id, type) == 0) {
+            return (int)i;
+        }
+    }
+    return -1;
+}
+
+int cp_vtype_is_ours(const char *type) {
+    return our_index(type) >= 0;
+}
+
+int cp_fleet_entry(const cp_vtypes *m, const char *type, double u, double cav_share,
+                   double chv_share, int draw_func, cp_entry *out) {
+    memset(out, 0, sizeof *out);
+    const cp_vtype_entry *e = cp_vtypes_find(m, type);
+    int k = our_index(type);
+    if (e == NULL && k < 0) {
+        return CP_EINVAL;
+    }
+    int role = e != NULL ? e->role : ours[k].role;
+    out->mapped = e != NULL;
+    out->own_type = k < 0;
+    out->ramp = k >= 0 && ours[k].ramp;
+    if (role == CP_ROLE_DRAW) {
+        /* as the corridor's draw: one uniform against the shares; a ramp vehicle is never
+        ** automated (it then stays THV, as before [vtypes]) */
+        role = u < cav_share                           ? (out->ramp ? CP_ROLE_THV : -1)
+               : u < cav_share + chv_share             ? CP_ROLE_CHV
+                                                       : CP_ROLE_THV;
+        if (role < 0) {
+            out->kind = CP_KIND_AUTO;
+            out->func = draw_func;
+            return CP_OK;
+        }
+    }
+    if (role == CP_ROLE_THV || role == CP_ROLE_CHV) {
+        out->kind = role == CP_ROLE_THV ? CP_KIND_THV : CP_KIND_CHV;
+        out->func = 0;
+    } else {
+        out->kind = CP_KIND_AUTO;
+        out->func = role - CP_ROLE_AV;
+    }
+    return CP_OK;
+}

@@ -24,6 +24,78 @@ typedef enum cp_kind {
     CP_KIND_NONE = 4  /* an empty slot of a pattern ('.'): space, no vehicle */
 } cp_kind;
 
+/* The role of a vehicle, as [vtypes] names it and the reports count it (summary.json
+** "vehicles_by_role", "metrics.by_role"): the two human kinds, then the four automated
+** functionalities in the order of cp_functionality (config.h), so that an automated role
+** minus CP_ROLE_AV is its functionality. CP_ROLE_DRAW is a [vtypes] value only: the role
+** is drawn with the traffic shares at entry, as for the corridor. */
+typedef enum cp_role {
+    CP_ROLE_THV = 0,
+    CP_ROLE_CHV = 1,
+    CP_ROLE_AV = 2,
+    CP_ROLE_CAV = 3,
+    CP_ROLE_CAVU = 4,
+    CP_ROLE_CAVU_LC = 5,
+    CP_ROLE_DRAW = 6
+} cp_role;
+
+#define CP_ROLE_COUNT 6 /* the roles a vehicle can have (CP_ROLE_DRAW excluded) */
+
+/* "THV", "CHV", "AV", "CAV", "CAVu", "CAVu-LC", "draw", NULL */
+extern const char *const cp_role_names[];
+
+/* The role of a vehicle of kind `kind` (automated: of functionality func); -1 for a lane
+** leader or an empty slot. */
+int cp_role_of(cp_kind kind, int func);
+
+/* [vtypes]: the user's vType ids and the role of their vehicles (traffic.source = routes).
+** Each entry remembers the line of the configuration file that set it (0: from --set), so
+** that a run can name it when the scenario lacks the vType. */
+#define CP_VTYPES_MAX 64
+#define CP_VTYPE_ID_MAX 64 /* = the shim's SV_ID_MAX: ids SUMO hands over are shorter */
+
+typedef struct cp_vtype_entry {
+    char id[CP_VTYPE_ID_MAX];
+    int role; /* cp_role, CP_ROLE_DRAW included */
+    int line; /* line in cp_vtypes.file, 0 when set with --set */
+} cp_vtype_entry;
+
+typedef struct cp_vtypes {
+    int n;
+    cp_vtype_entry e[CP_VTYPES_MAX];
+    char file[1024]; /* the configuration file the entries with a line come from */
+} cp_vtypes;
+
+/* The entry for vType `type`, or NULL. */
+const cp_vtype_entry *cp_vtypes_find(const cp_vtypes *m, const char *type);
+
+/* 1 when `type` is one of the project's own vTypes that a route file may use
+** (sumo_scenarios/us101*: THV, THV_RAMP, CHV, CHV_RAMP, AV, CAV, CAVu, CAVu-LC). */
+int cp_vtype_is_ours(const char *type);
+
+/* What a vehicle entering from the route files becomes (cp_fleet_entry). */
+typedef struct cp_entry {
+    cp_kind kind;  /* THV, CHV or AUTO */
+    int func;      /* AUTO: its functionality (cp_functionality) */
+    int own_type;  /* 1: a vType of the user's (not ours): SUMO keeps it (sim_human.c) */
+    int ramp;      /* 1: one of our ramp types (THV_RAMP, CHV_RAMP): it stays human */
+    int mapped;    /* 1: [vtypes] named its vType */
+} cp_entry;
+
+/* The role of a vehicle of vType `type` entering from the route files, given its uniform
+** draw u in [0, 1) (drawn for every entering vehicle, whatever its role, so that one
+** vehicle's role does not shift the draws of the others):
+**   - a vType [vtypes] maps gets that role; "draw": automated of draw_func when
+**     u < cav_share, CHV when cav_share <= u < cav_share + chv_share, else THV;
+**   - else one of ours: THV is drawn (the NGSIM demand's convention), THV_RAMP drawn as
+**     CHV or THV only (ramp vehicles need SUMO's strategic lane changes), CHV and CHV_RAMP
+**     are CHVs, AV, CAV, CAVu and CAVu-LC automated of that functionality;
+**   - any other vType: CP_EINVAL (the caller names it: a run never guesses what the
+**     user's vehicles are).
+** A [vtypes] entry for one of our vTypes overrides its rule (THV = THV keeps them all human). */
+int cp_fleet_entry(const cp_vtypes *m, const char *type, double u, double cav_share,
+                   double chv_share, int draw_func, cp_entry *out);
+
 /* Number of automated and CHV vehicles for the shares (rounded half up). */
 void cp_fleet_counts(int n, double cav_share, double chv_share, int *n_auto, int *n_chv);
 

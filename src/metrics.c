@@ -220,7 +220,7 @@ static json_t *num_or_null(double x) {
     return isnan(x) ? json_null() : json_real(x);
 }
 
-static json_t *values_json(const cp_metrics_values *v) {
+json_t *cp_metrics_values_json(const cp_metrics_values *v) {
     json_t *o = json_object();
     if (o == NULL) {
         return NULL;
@@ -245,8 +245,8 @@ static json_t *values_json(const cp_metrics_values *v) {
 int cp_metrics_to_json(const cp_metrics_summary *s, const cp_metrics_params *p,
                        json_t *parent) {
     json_t *m = json_object();
-    json_t *cav = values_json(&s->cav);
-    json_t *all = values_json(&s->all);
+    json_t *cav = cp_metrics_values_json(&s->cav);
+    json_t *all = cp_metrics_values_json(&s->all);
     if (m == NULL || cav == NULL || all == NULL) {
         goto fail;
     }

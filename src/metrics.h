@@ -124,6 +124,10 @@ const char *cp_metrics_kind_name(cp_kind kind);
 int cp_metrics_write_csv(FILE *f, const cp_metrics_vehicle *v, int n,
                          const char *const *ids, cp_diag *d);
 
+/* One set's values as the JSON object of metrics.cav (NAN as null); NULL when jansson
+** cannot allocate. */
+json_t *cp_metrics_values_json(const cp_metrics_values *v);
+
 /* Adds {"warmup_s": .., "cav": {...}, "all": {...}} as key "metrics" to the JSON object
 ** parent (jansson, linked into cp_core). NAN values become JSON null. Returns CP_OK, or
 ** CP_ENOMEM when jansson cannot allocate (parent is then unchanged). */

@@ -30,8 +30,8 @@ static int sumo_fail(sim *s, int rc, const char *what, cp_diag *d) {
     return cp_diag_set(d, rc, NULL, 0, "SUMO: %s: %s", what, sv_errmsg(s->sumo));
 }
 
-static const char *kind_type(const sim *s, cp_kind k) {
-    switch (k) {
+static const char *kind_type(const veh *v) {
+    switch (v->kind) {
     case CP_KIND_THV:
         return "THV";
     case CP_KIND_CHV:
@@ -42,7 +42,7 @@ static const char *kind_type(const sim *s, cp_kind k) {
     case CP_KIND_NONE:
         break;
     }
-    return cp_functionality_names[s->cfg->cav.functionality];
+    return cp_functionality_names[v->func];
 }
 
 /* Equilibrium bumper gap of a follower's own law at speed v. */
@@ -117,7 +117,7 @@ static int init_vehicle(sim *s, int i, cp_diag *d) {
     cp_rng_seed(&v->radar, c->traffic.seed, cp_rng_stream(CP_RNG_RADAR, (uint64_t)i));
     v->connected = v->kind == CP_KIND_CHV ||
                    (v->kind == CP_KIND_LEAD && c->scenario.leader_connected) ||
-                   (v->kind == CP_KIND_AUTO && c->cav.functionality != CP_FUNC_AV);
+                   (v->kind == CP_KIND_AUTO && v->func != CP_FUNC_AV);
     if (v->connected) {
         cp_v2v_channel_init(&v->v2v, &c->v2v, i, c->traffic.seed, c->run.step_s);
     }
@@ -146,63 +146,58 @@ static int build_empty(sim *s, cp_diag *d) {
     return CP_OK;
 }
 
-/* A vehicle of SUMO's route files enters: it gets a slot, and a kind drawn with the
-** shares (one uniform draw per entering vehicle, in entry order): automated if it is a
-** through vehicle (type THV; ramp vehicles stay human, they need SUMO's strategic lane
-** changes), else CHV or THV. Returns its index, or -1 with d set. */
-static int register_entry(sim *s, const char *id, cp_diag *d) {
+/* A vehicle of SUMO's route files enters: it gets a slot, and its role from its vType
+** (sim_vtypes_entry: [vtypes], our own types' rules, or drawn with the shares; one uniform
+** draw per entering vehicle, in entry order, whatever its role). A vehicle of our types
+** gets the type of its role (CHV, CHV_RAMP, the functionality's); a user's vType is kept.
+** Its index goes to *idx; returns CP_OK or the failure with d set. */
+static int register_entry(sim *s, const char *id, double t_s, int *idx, cp_diag *d) {
     const cp_config *c = s->cfg;
     if (s->nv == s->cap) {
-        cp_diag_set(d, CP_ERANGE, NULL, 0, "more than traffic.max_vehicles = %d vehicles",
-                    s->cap);
-        return -1;
+        return cp_diag_set(d, CP_ERANGE, NULL, 0, "more than traffic.max_vehicles = %d "
+                           "vehicles", s->cap);
     }
     char type[SV_ID_MAX];
     int rc = sv_vehicle_type(s->sumo, id, type, sizeof type);
     if (rc != CP_OK) {
-        sumo_fail(s, rc, "vehicle type", d);
-        return -1;
+        return sumo_fail(s, rc, "vehicle type", d);
     }
     double u = cp_rng_u01(&s->entry_rng);
     double tau = cp_rng_uniform(&s->tau_rng, c->human.t_min_s, c->human.t_max_s);
-    int i = s->nv++;
+    int i = s->nv;
     veh *v = &s->v[i];
     snprintf(v->id, sizeof v->id, "%s", id);
-    v->kind = u < c->traffic.cav_share && strcmp(type, "THV") == 0 ? CP_KIND_AUTO
-              : u >= c->traffic.cav_share && u < c->traffic.cav_share + c->traffic.chv_share
-                  ? CP_KIND_CHV
-                  : CP_KIND_THV;
+    if ((rc = sim_vtypes_entry(s, v, type, u, t_s, d)) != CP_OK) {
+        return rc;
+    }
+    s->nv++;
     v->tau_s = v->kind == CP_KIND_AUTO ? c->acc.th_s : tau;
     v->lane = -1;
-    if (init_vehicle(s, i, d) != CP_OK) {
-        return -1;
+    if ((rc = init_vehicle(s, i, d)) != CP_OK || (rc = sim_vtypes_policy(s, v, type, d)) != CP_OK) {
+        return rc;
     }
-    /* a ramp vehicle keeps its ramp model (the site's THV_RAMP / CHV_RAMP types) */
-    int ramp = strcmp(type, "THV_RAMP") == 0;
-    v->ramp = ramp;
-    const char *new_type = v->kind == CP_KIND_AUTO ? kind_type(s, v->kind)
-                           : v->kind == CP_KIND_CHV ? (ramp ? "CHV_RAMP" : "CHV")
-                                                    : NULL;
+    const char *new_type = v->own_type                ? NULL
+                           : v->kind == CP_KIND_AUTO ? kind_type(v)
+                           : v->kind == CP_KIND_CHV  ? (v->ramp ? "CHV_RAMP" : "CHV")
+                                                     : NULL;
     if (new_type != NULL && (rc = sv_set_type(s->sumo, id, new_type)) != CP_OK) {
-        sumo_fail(s, rc, "set type", d);
-        return -1;
+        return sumo_fail(s, rc, "set type", d);
     }
     /* a route file may carry the measured length (the site's NGSIM vehicles) */
     char len[64];
     if ((rc = sv_get_param(s->sumo, id, "ngsim_length_m", len, sizeof len)) != CP_OK) {
-        sumo_fail(s, rc, "vehicle parameter", d);
-        return -1;
+        return sumo_fail(s, rc, "vehicle parameter", d);
     }
     char *end = NULL;
     double length_m = len[0] ? strtod(len, &end) : 0.0;
     if (len[0] && end != len && *end == '\0' && length_m > 0.0 && length_m < 30.0) {
         v->length_m = length_m;
         if ((rc = sv_set_length(s->sumo, id, length_m)) != CP_OK) {
-            sumo_fail(s, rc, "vehicle length", d);
-            return -1;
+            return sumo_fail(s, rc, "vehicle length", d);
         }
     }
-    return i;
+    *idx = i;
+    return CP_OK;
 }
 
 /* Draws the fleet and places it: per lane a leader in front, followers behind it at their
@@ -241,6 +236,7 @@ static int build_fleet(sim *s, cp_diag *d) {
         veh *v = &s->v[lanes + i];
         snprintf(v->id, sizeof v->id, "v%03d", i);
         v->kind = kinds[i];
+        v->func = c->cav.functionality;
         v->lane = i % lanes;
         /* every driver draws, humans or not, so the composition does not shift the draws */
         double tau = cp_rng_uniform(&tau_rng, c->human.t_min_s, c->human.t_max_s);
@@ -328,7 +324,7 @@ static int insert_fleet(sim *s, cp_diag *d) {
                 continue;
             }
             sv_vehicle_spec spec = {.id = v->id, .route = c->scenario.route,
-                                    .type = kind_type(s, v->kind), .lane_index = l,
+                                    .type = kind_type(v), .lane_index = l,
                                     .pos_m = pos, .v_mps = v0};
             rc = sv_add_vehicle(s->sumo, &spec);
             if (rc != CP_OK) {
@@ -428,8 +424,8 @@ static int after_step(sim *s, double t_s, cp_diag *d) {
     for (size_t i = 0; i < n; i++) {
         int idx = cp_idmap_get(&s->ids, s->idbuf[i]);
         if (idx < 0 && s->cfg->traffic.source == CP_TRAFFIC_ROUTES &&
-            (idx = register_entry(s, s->idbuf[i], d)) < 0) {
-            return d->msg[0] ? CP_ERR : CP_ENOMEM;
+            (rc = register_entry(s, s->idbuf[i], t_s, &idx, d)) != CP_OK) {
+            return rc;
         }
         if (idx >= 0 && (rc = on_departed(s, &s->v[idx], t_s, d)) != CP_OK) {
             return rc;
@@ -815,7 +811,8 @@ int cp_sim_run(const cp_config *cfg, const cp_sim_opts *o, cp_run_result *r, cp_
     if (rc != CP_OK) {
         goto done;
     }
-    if ((rc = open_sumo(&s, d)) != CP_OK || (rc = insert_fleet(&s, d)) != CP_OK) {
+    if ((rc = open_sumo(&s, d)) != CP_OK || (rc = insert_fleet(&s, d)) != CP_OK ||
+        (cfg->traffic.source == CP_TRAFFIC_ROUTES && (rc = sim_vtypes_check(&s, d)) != CP_OK)) {
         goto done;
     }
     if (o->trace != NULL) {
@@ -890,6 +887,10 @@ done:
         r->n_auto += s.v[i].kind == CP_KIND_AUTO;
         r->n_chv += s.v[i].kind == CP_KIND_CHV;
         r->n_thv += s.v[i].kind == CP_KIND_THV;
+        int role = cp_role_of(s.v[i].kind, s.v[i].func);
+        if (role >= 0) {
+            r->n_role[role]++;
+        }
     }
     for (int m = 0; m < 3; m++) {
         r->mode_share[m] = s.auto_time > 0 ? s.mode_time[m] / s.auto_time : 0.0;

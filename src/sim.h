@@ -23,6 +23,7 @@ typedef struct cp_run_result {
     unsigned long long sumo_seed;
     int vehicles;          /* vehicles inserted, lane leaders included */
     int n_leaders, n_auto, n_chv, n_thv;
+    int n_role[CP_ROLE_COUNT]; /* vehicles by role (fleet.h cp_role: THV .. CAVu-LC) */
     int collisions;        /* collision events SUMO reported */
     int insertion_refused; /* vehicles SUMO never inserted */
     long steps;

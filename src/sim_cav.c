@@ -14,7 +14,9 @@
 ** SUMO, so an adjacent-lane vehicle really sits one lane width to the side.
 */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "sim_int.h"
 
@@ -157,7 +159,7 @@ static int show_verdicts(sim *s, veh *e) {
 
 int sim_cav_tick(sim *s, veh *v, double t_s) {
     const cp_config *c = s->cfg;
-    const cp_functionality func = (cp_functionality)c->cav.functionality;
+    const cp_functionality func = (cp_functionality)v->func;
     const double dt = c->run.step_s, t_state = t_s - dt;
     const sv_vehicle *me = &s->snap[v->snap];
     if (!v->started) {
@@ -165,10 +167,15 @@ int sim_cav_tick(sim *s, veh *v, double t_s) {
         sim_cav_depart(s, v, me->v_mps);
         v->started = 1;
     }
-    if (v->last_lane >= 0 && me->lane_index != v->last_lane) {
+    /* a lane change keeps the edge: on a network of several edges the index also changes
+    ** where lanes end or begin (issue 18; a change made in the very tick of an edge
+    ** crossing is not counted) */
+    if (v->last_lane >= 0 && me->lane_index != v->last_lane &&
+        sim_same_edge(me->lane, v->last_lane_id)) {
         v->lane_changes++;
     }
     v->last_lane = me->lane_index;
+    snprintf(v->last_lane_id, sizeof v->last_lane_id, "%s", me->lane);
     if (v->commanded) {
         double err = fabs(me->v_mps - v->v_cmd_mps);
         if (err > s->res->speed_tracking_max_error_mps) {

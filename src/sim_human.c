@@ -12,6 +12,13 @@
 ** A site's ramp CHV keeps its CHV_RAMP type (IDM: SUMO's EIDM fails at lane ends, see
 ** sumo_scenarios/us101_site/vtypes.add.xml).
 **
+** A human of a vType of the user's ([vtypes], traffic.source = routes) keeps that vType:
+** with model = sumo SUMO drives it entirely as the vType says (its car-following and
+** lane-change models, its own tau; no headway draw, no lane freeze, no CHV type switch: a
+** CHV of the user's only adds its V2V broadcast, and perceives as its vType does). With
+** model = paper the paper's driver replaces its car-following (as for ours, lanes frozen:
+** that driver has no lane changes), but its vType (length, ...) is kept.
+**
 ** [human] model = paper: the paper's delayed noisy IDM (human.h: 0.9 s dead time, TTC
 ** emergency braking, Wiener estimation errors) computed here and imposed through the shim
 ** like an automated vehicle's speed (speed mode 0), a point mass with no powertrain.
@@ -39,7 +46,7 @@ int sim_human_depart(sim *s, veh *v) {
         }
         const char *paper_type = v->kind == CP_KIND_CHV ? "CHV@paper" : "THV@paper";
         int exists = 0;
-        if (rc == CP_OK && !v->ramp) {
+        if (rc == CP_OK && !v->ramp && !v->own_type) {
             rc = sv_type_exists(s->sumo, paper_type, &exists);
         }
         if (rc == CP_OK && exists) {
@@ -49,6 +56,10 @@ int sim_human_depart(sim *s, veh *v) {
                     cp_rng_stream(CP_RNG_HUMAN, (uint64_t)(v - s->v)));
         cp_human_init(&v->human, &s->human, v->tau_s, s->cfg->run.step_s, 0.0, &v->human_rng);
         return rc;
+    }
+    v->exact = 0;
+    if (v->own_type) {
+        return CP_OK; /* SUMO drives the user's vType as it is (see the header) */
     }
     int rc = s->cfg->scenario.humans_change_lanes ? CP_OK : sv_freeze_lanes(s->sumo, v->id);
     if (rc == CP_OK) {
@@ -72,7 +83,7 @@ int sim_human_tick(sim *s, veh *v) {
     int li = leader_of(s, v);
     int exact = v->kind == CP_KIND_CHV && li >= 0 && s->v[li].connected;
     if (!is_paper(s)) {
-        if (v->kind != CP_KIND_CHV || v->ramp || exact == v->exact) {
+        if (v->kind != CP_KIND_CHV || v->ramp || v->own_type || exact == v->exact) {
             return CP_OK;
         }
         v->exact = exact;

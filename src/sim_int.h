@@ -46,6 +46,9 @@ typedef struct sim_lc_event {
 typedef struct veh {
     char id[SV_ID_MAX];
     cp_kind kind;
+    int func;          /* automated: its functionality (cp_functionality); with
+                       ** traffic.source = routes it may differ per vehicle ([vtypes]) */
+    int own_type;      /* 1: of a vType of the user's, which SUMO keeps (sim_human.c) */
     int lane;          /* lane at insertion */
     int connected;     /* ground truth: broadcasts V2V messages (CHV, CAV types) */
     double tau_s;      /* humans: own time headway [s]; automated: T_h */
@@ -74,12 +77,15 @@ typedef struct veh {
     int ramp;                  /* a ramp vehicle of a site (keeps its ramp type) */
     cp_lc_state lc;            /* CAVu-LC */
     int last_lane;             /* lane index at the previous tick, -1 before the first */
+    char last_lane_id[SV_ID_MAX]; /* and its lane id (an index change from one edge to the
+                                  ** next is no lane change) */
     int lane_changes;          /* lane changes carried out */
     int lc_requests;           /* lane changes requested */
     long lc_unsafe_ticks;      /* ticks with an eligible lane whose gap MOBIL found unsafe */
     sim_lc_event lc_ev[2];     /* open blocking events, left and right (sim_lc.c) */
     int lc_seen;               /* sim_lc_tick ran before for this vehicle */
     int lc_seen_lane;          /* lane index at its previous call */
+    char lc_seen_lane_id[SV_ID_MAX]; /* and its lane id (the edge must be the same) */
     double lc_join_s;          /* time of the last lane change, while waiting for CACC [s] */
     int lc_joining;            /* 1: changed lanes and not yet in CACC/CACCu (10 s limit);
                                ** 2: platooning since the change */
@@ -142,6 +148,23 @@ typedef struct sim {
     double mode_time[3];
     double auto_time;
 } sim;
+
+/* traffic.source = routes, before the first step (sim_vtypes.c): every [vtypes] id must be
+** a vType of the scenario (else CP_EINVAL at the config line), and every vType SUMO has
+** read must be mapped or ours (else CP_EINVAL naming it). */
+int sim_vtypes_check(sim *s, cp_diag *d);
+
+/* The role of the vehicle `id` of vType `type` entering from the route files, drawn with
+** the uniform u (cp_fleet_entry), into v's kind, func, own_type and ramp; CP_EINVAL naming
+** the vehicle and its vType when that vType is neither mapped nor ours. */
+int sim_vtypes_entry(sim *s, veh *v, const char *type, double u, double t_s, cp_diag *d);
+
+/* After init_vehicle: a human of the user's own vType with [human] model = sumo gets its
+** vType's tau and minGap as its spacing policy (metrics); nothing else changes. */
+int sim_vtypes_policy(sim *s, veh *v, const char *type, cp_diag *d);
+
+/* 1 when SUMO lane ids a and b ("<edge>_<index>") are on the same edge. */
+int sim_same_edge(const char *a, const char *b);
 
 /* Sets the FCD parameters ctrl/ctrl_id and the colour of v for mode ctrl. */
 int sim_set_ctrl(sim *s, veh *v, cp_ctrl ctrl);

@@ -366,9 +366,12 @@ int sim_lc_tick(sim *s, veh *e, double t_s) {
                         &s->mobil_idm);
         lanes[j].leader_sensed = e->svis[roles[j]].target >= 0;
     }
-    int changed = e->lc_seen && me->lane != e->lc_seen_lane;
+    const char *lane_id = s->snap[e->snap].lane;
+    int changed = e->lc_seen && me->lane != e->lc_seen_lane &&
+                  sim_same_edge(lane_id, e->lc_seen_lane_id); /* not an edge crossing */
     e->lc_seen = 1;
     e->lc_seen_lane = me->lane;
+    snprintf(e->lc_seen_lane_id, sizeof e->lc_seen_lane_id, "%s", lane_id);
     cp_lc_observe(&e->lc, changed);
     track_join(s, e, changed, t_s);
     cp_lc_decision dec = cp_lc_decide(&c->lc, &e->lc, lanes, t_s);

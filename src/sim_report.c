@@ -160,6 +160,35 @@ static json_t *safety_report(const sim *s) {
     return j;
 }
 
+/* metrics.by_role: the metrics of each role's vehicles (every role, 0 vehicles and nulls
+** when it has none, so that a sweep's tables have the same columns in every run). The
+** platooning utilisation of a human role is null: no automated control to utilise. */
+static int role_report(const sim *s, cp_metrics_vehicle *scratch, json_t *metrics) {
+    json_t *by = json_object();
+    if (by == NULL) {
+        return CP_ENOMEM;
+    }
+    for (int r = 0; r < CP_ROLE_COUNT; r++) {
+        int n = 0;
+        for (int i = 0; i < s->nv; i++) {
+            if (cp_role_of(s->v[i].kind, s->v[i].func) == r) {
+                scratch[n++] = s->v[i].metrics;
+            }
+        }
+        cp_metrics_summary ms;
+        cp_metrics_aggregate(&ms, scratch, n);
+        if (r == CP_ROLE_THV || r == CP_ROLE_CHV) {
+            ms.all.platooning_utilization = NAN;
+        }
+        json_t *o = cp_metrics_values_json(&ms.all);
+        if (o == NULL || json_object_set_new(by, cp_role_names[r], o) != 0) {
+            json_decref(by);
+            return CP_ENOMEM;
+        }
+    }
+    return json_object_set_new(metrics, "by_role", by) == 0 ? CP_OK : CP_ENOMEM;
+}
+
 /* The run's "svis" and "metrics" objects, and the per-vehicle CSV. */
 int sim_report(sim *s, cp_diag *d) {
     json_t *j = json_object();
@@ -221,6 +250,15 @@ int sim_report(sim *s, cp_diag *d) {
     cp_metrics_summary ms;
     cp_metrics_aggregate(&ms, mv, s->nv);
     int rc = cp_metrics_to_json(&ms, &s->metrics, j);
+    if (rc == CP_OK && role_report(s, mv, json_object_get(j, "metrics")) != CP_OK) {
+        rc = cp_diag_set(d, CP_ENOMEM, NULL, 0, "out of memory");
+    }
+    if (rc == CP_OK) {
+        /* mv was the scratch of role_report */
+        for (int i = 0; i < s->nv; i++) {
+            mv[i] = s->v[i].metrics;
+        }
+    }
     if (rc == CP_OK && strcmp(s->cfg->traffic.pattern, "random") != 0 &&
         s->cfg->traffic.source == CP_TRAFFIC_FLEET) {
         json_object_set_new(j, "string", string_report(s));

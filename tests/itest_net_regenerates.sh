@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The committed networks (the corridor and the US-101 site) are what their build-net.sh
-# makes from the plain XML.
+# The committed networks (the corridor, the US-101 site, the platoon and scaled corridors,
+# the worked example of README "Your own scenario") are what their build-net.sh makes from
+# the plain XML.
 set -euo pipefail
 : "${CP_SOURCE_DIR:?}"
 work=$(mktemp -d)
@@ -17,3 +18,4 @@ check us101 corridor.net.xml
 check us101_site site.net.xml
 check platoon platoon.net.xml
 check scaled scaled.net.xml
+check example_merge merge.net.xml

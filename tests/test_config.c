@@ -453,6 +453,85 @@ static void test_write_round_trip(void **state) {
     assert_true(cp_config_key_count() > 20);
 }
 
+/* [vtypes]: free keys with the line they came from, role names checked, duplicates and
+** unsafe ids refused, --set replaces, the resolved file reads back, fleet runs refuse it. */
+static void test_vtypes_section(void **state) {
+    (void)state;
+    cp_config c;
+    cp_diag d;
+    char path[64];
+    assert_int_equal(load_text(&c, "[traffic]\nsource = routes\n\n[vtypes]\n; mine\n"
+                                   "car = draw\ntruck = THV\nauto.x = CAVu-LC\n",
+                               &d, path, sizeof path), CP_OK);
+    assert_int_equal(c.vtypes.n, 3);
+    assert_string_equal(c.vtypes.e[0].id, "car");
+    assert_int_equal(c.vtypes.e[0].role, CP_ROLE_DRAW);
+    assert_int_equal(c.vtypes.e[0].line, 6);
+    assert_int_equal(c.vtypes.e[1].role, CP_ROLE_THV);
+    assert_int_equal(c.vtypes.e[1].line, 7);
+    assert_int_equal(c.vtypes.e[2].role, CP_ROLE_CAVU_LC);
+    assert_int_equal(c.vtypes.e[2].line, 8);
+    assert_string_equal(c.vtypes.file, path);
+    assert_int_equal(cp_config_validate(&c, &d), CP_OK);
+    /* --set replaces an entry (line 0: not from the file) and adds one */
+    assert_int_equal(cp_config_set(&c, "vtypes.car=AV", &d), CP_OK);
+    assert_int_equal(cp_config_set(&c, "vtypes.bus=CHV", &d), CP_OK);
+    assert_int_equal(c.vtypes.n, 4);
+    assert_int_equal(c.vtypes.e[0].role, CP_ROLE_AV);
+    assert_int_equal(c.vtypes.e[0].line, 0);
+    /* the resolved configuration reads back with the same entries */
+    char out[64];
+    snprintf(out, sizeof out, "/tmp/cp_test_vt_XXXXXX");
+    int fd = mkstemp(out);
+    FILE *f = fdopen(fd, "w");
+    assert_int_equal(cp_config_write(&c, f), CP_OK);
+    fclose(f);
+    cp_config back;
+    cp_config_defaults(&back);
+    assert_int_equal(cp_config_load(&back, out, &d), CP_OK);
+    unlink(out);
+    assert_int_equal(back.vtypes.n, 4);
+    for (int i = 0; i < 4; i++) {
+        assert_string_equal(back.vtypes.e[i].id, c.vtypes.e[i].id);
+        assert_int_equal(back.vtypes.e[i].role, c.vtypes.e[i].role);
+    }
+    unlink(path);
+    /* errors name the line */
+    assert_int_equal(load_text(&c, "[traffic]\nsource = routes\n[vtypes]\ncar = cav\n", &d,
+                               path, sizeof path), CP_EINVAL);
+    assert_int_equal(d.line, 4);
+    assert_non_null(strstr(d.msg, "'cav' is not one of"));
+    unlink(path);
+    assert_int_equal(load_text(&c, "[vtypes]\ncar = CAV\ncar = THV\n", &d, path, sizeof path),
+                     CP_EINVAL);
+    assert_int_equal(d.line, 3);
+    assert_non_null(strstr(d.msg, "set twice"));
+    unlink(path);
+    /* a fleet run has no route vTypes to map: refused at the first entry's line */
+    assert_int_equal(load_text(&c, "[vtypes]\n\ncar = CAV\n", &d, path, sizeof path), CP_OK);
+    assert_int_equal(cp_config_validate(&c, &d), CP_EINVAL);
+    assert_int_equal(d.line, 3);
+    assert_non_null(strstr(d.msg, "traffic.source = routes"));
+    unlink(path);
+    /* ids that would not read back as the same INI key */
+    cp_config_defaults(&c);
+    assert_int_equal(cp_config_set(&c, "vtypes.a:b=CAV", &d), CP_EINVAL);
+    assert_int_equal(cp_config_set(&c, "vtypes.a b=CAV", &d), CP_EINVAL);
+    assert_int_equal(cp_config_set(&c, "vtypes.a;b=CAV", &d), CP_EINVAL);
+    char longid[128] = "vtypes.";
+    memset(longid + 7, 'x', 64);
+    strcat(longid, "=CAV");
+    assert_int_equal(cp_config_set(&c, longid, &d), CP_EINVAL);
+    assert_int_equal(c.vtypes.n, 0);
+    /* more than CP_VTYPES_MAX */
+    for (int i = 0; i < CP_VTYPES_MAX; i++) {
+        char a[64];
+        snprintf(a, sizeof a, "vtypes.t%d=THV", i);
+        assert_int_equal(cp_config_set(&c, a, &d), CP_OK);
+    }
+    assert_int_equal(cp_config_set(&c, "vtypes.one_more=THV", &d), CP_EINVAL);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_defaults),         cmocka_unit_test(test_parse_values),
@@ -464,6 +543,7 @@ int main(void) {
         cmocka_unit_test(test_documented_ranges_are_accepted),
         cmocka_unit_test(test_lc_reading_keys),
         cmocka_unit_test(test_fcd_keys),
+        cmocka_unit_test(test_vtypes_section),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

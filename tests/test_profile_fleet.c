@@ -78,6 +78,71 @@ static void test_fleet_pattern(void **state) {
     assert_int_equal(cp_fleet_from_pattern(k, 4, "ATA"), CP_EINVAL);
 }
 
+/* A route vehicle's role (cp_fleet_entry): [vtypes] first, then our own types' rules, and
+** an unknown vType refused; draw as the corridor's shares. */
+static void test_fleet_entry(void **state) {
+    (void)state;
+    cp_vtypes m = {0};
+    cp_entry e;
+    /* nothing mapped: our types' rules, the user's types refused */
+    assert_int_equal(cp_fleet_entry(&m, "car", 0.5, 0.3, 0.2, 1, &e), CP_EINVAL);
+    assert_int_equal(cp_fleet_entry(&m, "DEFAULT_VEHTYPE", 0.5, 0.3, 0.2, 1, &e), CP_EINVAL);
+    assert_int_equal(cp_fleet_entry(&m, "LEAD", 0.5, 0.3, 0.2, 1, &e), CP_EINVAL);
+    assert_int_equal(cp_fleet_entry(&m, "CAVu", 0.99, 0.0, 0.0, 0, &e), CP_OK);
+    assert_int_equal(e.kind, CP_KIND_AUTO);
+    assert_int_equal(e.func, 2);
+    assert_int_equal(e.own_type, 0);
+    assert_int_equal(cp_fleet_entry(&m, "CAVu-LC", 0.99, 0.0, 0.0, 0, &e), CP_OK);
+    assert_int_equal(e.func, 3);
+    assert_int_equal(cp_fleet_entry(&m, "CHV", 0.0, 0.3, 0.0, 0, &e), CP_OK);
+    assert_int_equal(e.kind, CP_KIND_CHV);
+    /* THV is drawn: automated below cav_share, CHV in the next chv_share, THV above */
+    assert_int_equal(cp_fleet_entry(&m, "THV", 0.29, 0.3, 0.2, 1, &e), CP_OK);
+    assert_int_equal(e.kind, CP_KIND_AUTO);
+    assert_int_equal(e.func, 1);
+    assert_int_equal(cp_fleet_entry(&m, "THV", 0.3, 0.3, 0.2, 1, &e), CP_OK);
+    assert_int_equal(e.kind, CP_KIND_CHV);
+    assert_int_equal(cp_fleet_entry(&m, "THV", 0.5, 0.3, 0.2, 1, &e), CP_OK);
+    assert_int_equal(e.kind, CP_KIND_THV);
+    /* a ramp vehicle is never automated */
+    assert_int_equal(cp_fleet_entry(&m, "THV_RAMP", 0.1, 0.3, 0.2, 1, &e), CP_OK);
+    assert_int_equal(e.kind, CP_KIND_THV);
+    assert_int_equal(e.ramp, 1);
+    assert_int_equal(cp_fleet_entry(&m, "THV_RAMP", 0.4, 0.3, 0.2, 1, &e), CP_OK);
+    assert_int_equal(e.kind, CP_KIND_CHV);
+    /* mapped: the user's types, and an override of ours */
+    m.n = 4;
+    snprintf(m.e[0].id, sizeof m.e[0].id, "car");
+    m.e[0].role = CP_ROLE_DRAW;
+    snprintf(m.e[1].id, sizeof m.e[1].id, "truck");
+    m.e[1].role = CP_ROLE_THV;
+    snprintf(m.e[2].id, sizeof m.e[2].id, "auto");
+    m.e[2].role = CP_ROLE_CAVU;
+    snprintf(m.e[3].id, sizeof m.e[3].id, "THV");
+    m.e[3].role = CP_ROLE_THV;
+    assert_int_equal(cp_fleet_entry(&m, "car", 0.1, 0.3, 0.2, 1, &e), CP_OK);
+    assert_int_equal(e.kind, CP_KIND_AUTO);
+    assert_int_equal(e.func, 1);
+    assert_int_equal(e.own_type, 1);
+    assert_int_equal(e.mapped, 1);
+    assert_int_equal(cp_fleet_entry(&m, "car", 0.4, 0.3, 0.2, 1, &e), CP_OK);
+    assert_int_equal(e.kind, CP_KIND_CHV);
+    assert_int_equal(cp_fleet_entry(&m, "truck", 0.0, 1.0, 0.0, 1, &e), CP_OK);
+    assert_int_equal(e.kind, CP_KIND_THV);
+    assert_int_equal(cp_fleet_entry(&m, "auto", 0.9, 0.0, 0.0, 1, &e), CP_OK);
+    assert_int_equal(e.kind, CP_KIND_AUTO);
+    assert_int_equal(e.func, 2);
+    assert_int_equal(cp_fleet_entry(&m, "THV", 0.0, 1.0, 0.0, 1, &e), CP_OK);
+    assert_int_equal(e.kind, CP_KIND_THV);
+    assert_int_equal(e.own_type, 0);
+    assert_int_equal(cp_fleet_entry(&m, "Car", 0.0, 1.0, 0.0, 1, &e), CP_EINVAL);
+    /* roles of kinds */
+    assert_int_equal(cp_role_of(CP_KIND_AUTO, 3), CP_ROLE_CAVU_LC);
+    assert_int_equal(cp_role_of(CP_KIND_CHV, 0), CP_ROLE_CHV);
+    assert_int_equal(cp_role_of(CP_KIND_LEAD, 0), -1);
+    assert_string_equal(cp_role_names[CP_ROLE_CAVU_LC], "CAVu-LC");
+}
+
 static void test_idmap(void **state) {
     (void)state;
     cp_idmap m;
@@ -100,7 +165,8 @@ static void test_idmap(void **state) {
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_profile_interpolates), cmocka_unit_test(test_profile_errors),
-        cmocka_unit_test(test_fleet_counts_and_shuffle), cmocka_unit_test(test_fleet_pattern), cmocka_unit_test(test_idmap),
+        cmocka_unit_test(test_fleet_counts_and_shuffle), cmocka_unit_test(test_fleet_pattern), cmocka_unit_test(test_fleet_entry),
+        cmocka_unit_test(test_idmap),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,0 +1,146 @@
+/*
+** sim_vtypes.c: the roles of route-file vehicles (traffic.source = routes, [vtypes]).
+**
+** The run never guesses what a user's vehicle is: every vType a vehicle enters with must be
+** mapped in [vtypes] or be one of our own (fleet.h cp_fleet_entry), else the run stops with
+** exit 2 naming the vType. An error, not a warning: a warning scrolls by in a run of an hour
+** (or in one of a sweep's hundreds), and the run's results would silently describe other
+** vehicles than the user meant (the tester's run in issue 18 turned 10 of the user's cars
+** into the project's CHV type unasked). Mapping is one line (car = THV keeps them humans
+** that SUMO drives as their vType says).
+**
+** Before the first step the mapping is checked against the vTypes SUMO has read: a mapped id
+** the scenario lacks is a misspelling (exit 2 at its config line), and an unmapped vType of
+** the user's stops the run at t = 0 rather than when its first vehicle enters.
+*/
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sim_int.h"
+
+/* SUMO's built-in vTypes: always there, used only by vehicles without a type (those then
+** fail at entry, naming DEFAULT_VEHTYPE, unless it is mapped). */
+static int sumo_default(const char *type) {
+    return strncmp(type, "DEFAULT_", 8) == 0;
+}
+
+/* Our vTypes that no route vehicle should use but the scenario may load (the corridor's
+** vtypes.add.xml): not reported as unmapped at the start; a vehicle of one fails at entry. */
+static int ours_internal(const char *type) {
+    static const char *const names[] = {"CHV_EXACT", "LEAD", "SUMO_CACC", "THV@paper",
+                                        "CHV@paper"};
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+        if (strcmp(names[i], type) == 0) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* "the scenario's vTypes: a, b, c" (SUMO's DEFAULT_* left out), cut to fit cap. */
+static void list_types(char (*ids)[SV_ID_MAX], size_t n, char *buf, size_t cap) {
+    size_t used = 0;
+    int k = 0;
+    buf[0] = '\0';
+    for (size_t i = 0; i < n && used + 1 < cap; i++) {
+        if (sumo_default(ids[i])) {
+            continue;
+        }
+        int w = snprintf(buf + used, cap - used, "%s%s", k++ ? ", " : "", ids[i]);
+        used += w > 0 ? (size_t)w : 0;
+    }
+    if (k == 0) {
+        snprintf(buf, cap, "none but SUMO's DEFAULT_*");
+    }
+}
+
+int sim_vtypes_check(sim *s, cp_diag *d) {
+    const cp_vtypes *m = &s->cfg->vtypes;
+    size_t n = 0;
+    int rc = sv_type_ids(s->sumo, s->idbuf, s->idbuf_cap, &n);
+    if (rc != CP_OK && rc != CP_ERANGE) {
+        return cp_diag_set(d, rc, NULL, 0, "SUMO: vehicle types: %s", sv_errmsg(s->sumo));
+    }
+    n = n < s->idbuf_cap ? n : s->idbuf_cap;
+    for (int i = 0; i < m->n; i++) {
+        const cp_vtype_entry *e = &m->e[i];
+        int found = 0;
+        for (size_t k = 0; k < n && !found; k++) {
+            found = strcmp(s->idbuf[k], e->id) == 0;
+        }
+        if (!found) {
+            char have[400];
+            list_types(s->idbuf, n, have, sizeof have);
+            return cp_diag_set(d, CP_EINVAL, e->line > 0 ? m->file : NULL, e->line,
+                               "%s[vtypes] %s = %s: the scenario has no vType '%s' (it has: "
+                               "%s; a route file's vType is read with its vehicles, so one "
+                               "defined after vehicles departing later than SUMO's "
+                               "--route-steps is not seen yet: define vTypes first)",
+                               e->line > 0 ? "" : "--set ", e->id, cp_role_names[e->role],
+                               e->id, have);
+        }
+    }
+    for (size_t k = 0; k < n; k++) {
+        const char *t = s->idbuf[k];
+        if (sumo_default(t) || ours_internal(t) || cp_vtype_is_ours(t) ||
+            cp_vtypes_find(m, t) != NULL) {
+            continue;
+        }
+        return cp_diag_set(d, CP_EINVAL, NULL, 0,
+                           "the scenario's vType '%s' is not mapped in [vtypes] and not one "
+                           "of ours: add '%s = THV' (humans SUMO drives as the vType says), "
+                           "'%s = draw' (roles drawn with the shares) or an automated role "
+                           "(AV, CAV, CAVu, CAVu-LC) to the configuration's [vtypes]",
+                           t, t, t);
+    }
+    return CP_OK;
+}
+
+int sim_vtypes_entry(sim *s, veh *v, const char *type, double u, double t_s, cp_diag *d) {
+    const cp_config *c = s->cfg;
+    cp_entry e;
+    if (cp_fleet_entry(&c->vtypes, type, u, c->traffic.cav_share, c->traffic.chv_share,
+                       c->cav.functionality, &e) != CP_OK) {
+        return cp_diag_set(d, CP_EINVAL, NULL, 0,
+                           "vehicle '%s' (t = %.1f s) has vType '%s', which is not mapped in "
+                           "[vtypes] and not one of ours: add '%s = THV' (humans SUMO drives "
+                           "as the vType says), '%s = draw' (roles drawn with the shares) or "
+                           "an automated role (AV, CAV, CAVu, CAVu-LC) to the "
+                           "configuration's [vtypes]",
+                           v->id, t_s - c->run.step_s, type, type, type);
+    }
+    v->kind = e.kind;
+    v->func = e.func;
+    v->own_type = e.own_type;
+    v->ramp = e.ramp;
+    return CP_OK;
+}
+
+int sim_vtypes_policy(sim *s, veh *v, const char *type, cp_diag *d) {
+    if (!v->own_type || v->kind == CP_KIND_AUTO) {
+        return CP_OK;
+    }
+    /* a human of the user's vType, driven by SUMO: its spacing policy is its vType's own
+    ** (tau, minGap), for the spacing error of the metrics (metrics.h) */
+    char tau[64], gap[64];
+    int rc = sv_type_value(s->sumo, type, "tau", tau, sizeof tau);
+    if (rc == CP_OK) {
+        rc = sv_type_value(s->sumo, type, "minGap", gap, sizeof gap);
+    }
+    if (rc != CP_OK) {
+        return cp_diag_set(d, rc, NULL, 0, "SUMO: vType %s: %s", type, sv_errmsg(s->sumo));
+    }
+    if (s->cfg->human.model == CP_HUMAN_MODEL_SUMO) {
+        v->tau_s = strtod(tau, NULL);
+        cp_metrics_vehicle_init(&v->metrics, v->kind, v->tau_s, strtod(gap, NULL));
+    }
+    return CP_OK;
+}
+
+int sim_same_edge(const char *a, const char *b) {
+    const char *ua = strrchr(a, '_'), *ub = strrchr(b, '_');
+    size_t na = ua != NULL ? (size_t)(ua - a) : strlen(a);
+    size_t nb = ub != NULL ? (size_t)(ub - b) : strlen(b);
+    return na == nb && strncmp(a, b, na) == 0;
+}

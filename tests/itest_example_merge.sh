@@ -1,0 +1,143 @@
+#!/usr/bin/env bash
+# The worked example of README "Your own scenario" (issue 18 items 1-2), run with the
+# README's commands on the committed files:
+# - configs/example_merge.ini maps the user's vTypes (car = draw, truck = THV, auto = CAVu):
+#   in the FCD every `auto` is automated (ctrl ACC/CACC/CACCu) in every row, every truck is
+#   HUMAN, a car is automated in all its rows or in none; summary.json counts the roles as
+#   the FCD shows them (CAVu = the autos, CAV = the automated cars), each vehicle keeps its
+#   own vType (no project type appears), and crossing from edge to edge is no lane change;
+# - a misspelled mapped id is exit 2 naming the config file and line; an unmapped vType of
+#   the scenario is exit 2 naming it; a vehicle of SUMO's DEFAULT_VEHTYPE (no type) stops
+#   the run with exit 2 when it enters, naming it; nothing is left at --out;
+# - a route vehicle of type="CAVu" (our type name, defined by the user) is driven as CAVu.
+set -euo pipefail
+: "${CAVPLATOON:?}" "${CP_SOURCE_DIR:?}"
+export SUMO_HOME=${SUMO_HOME:-/usr/share/sumo}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+ex="$CP_SOURCE_DIR/sumo_scenarios/example_merge"
+cfg="$CP_SOURCE_DIR/configs/example_merge.ini"
+
+# README: the network regenerates (tests/itest_net_regenerates.sh compares it), then the run
+"$ex/build-net.sh" "$work/merge.net.xml"
+"$CAVPLATOON" run "$cfg" --out "$work/run" >"$work/run.out"
+grep -q "vehicles by role" "$work/run.out"
+
+/usr/bin/python3 - "$work/run" <<'PY'
+import collections, json, sys
+import xml.etree.ElementTree as ET
+run = sys.argv[1]
+s = json.load(open(run + "/summary.json"))
+ctrl = collections.defaultdict(set)
+vtype = {}
+for _, el in ET.iterparse(run + "/fcd.xml"):
+    if el.tag == "vehicle":
+        vid = el.get("id")
+        # the departure step's row has no ctrl yet (the controller learns of a departure
+        # after that step); every later row has one
+        if el.get("ctrl") is None:
+            assert vid not in vtype, (vid, "a row without ctrl after its first")
+        else:
+            ctrl[vid].add(el.get("ctrl"))
+        vtype.setdefault(vid, set()).add(el.get("type"))
+    elif el.tag == "timestep":
+        el.clear()
+auto = {"ACC", "CACC", "CACCu"}
+kinds = collections.Counter()
+for vid, modes in ctrl.items():
+    (t,) = vtype[vid]  # one vType per vehicle: the user's, never switched
+    assert t in ("car", "truck", "auto"), (vid, t)
+    if t == "auto":
+        assert modes <= auto, (vid, modes)
+        kinds["CAVu"] += 1
+    elif t == "truck":
+        assert modes == {"HUMAN"}, (vid, modes)
+        kinds["truck"] += 1
+    else:
+        assert modes <= auto or modes == {"HUMAN"}, (vid, modes)
+        kinds["car_auto" if modes <= auto else "car_human"] += 1
+r = s["vehicles_by_role"]
+assert s["vtypes"] == {"car": "draw", "truck": "THV", "auto": "CAVu"}, s["vtypes"]
+assert r["CAVu"] == kinds["CAVu"] > 0, (r, kinds)
+assert r["CAV"] == kinds["car_auto"] > 0, (r, kinds)
+assert r["THV"] + r["CHV"] == kinds["truck"] + kinds["car_human"], (r, kinds)
+assert r["CHV"] > 0 and r["AV"] == 0 and r["CAVu-LC"] == 0, r
+assert sum(r.values()) == s["vehicles"] == len(ctrl), (r, s["vehicles"], len(ctrl))
+assert s["vehicles_by_kind"]["automated"] == r["CAV"] + r["CAVu"], s["vehicles_by_kind"]
+by = s["metrics"]["by_role"]
+assert by["CAVu"]["vehicles"] == r["CAVu"] and by["CAV"]["vehicles"] == r["CAV"], by
+assert by["THV"]["platooning_utilization"] is None and by["AV"]["vehicles"] == 0, by
+assert 0 < by["CAVu"]["platooning_utilization"] <= 1, by["CAVu"]
+# the automated vehicles never change lanes here (CAV, CAVu): edge crossings do not count
+assert s["lane_changes"]["total"] == 0, s["lane_changes"]
+assert s["collisions"] == 0 and s["insertion_refused"] == 0, s
+print("example_merge: roles", r, "FCD", dict(kinds))
+PY
+
+expect_fail() { # name, expected stderr text, cavplatoon arguments...
+    local name=$1 want=$2
+    shift 2
+    set +e
+    "$CAVPLATOON" run "$@" --out "$work/$name" >"$work/$name.out" 2>"$work/$name.err"
+    local rc=$?
+    set -e
+    [ "$rc" -eq 2 ] || { echo "$name: exit $rc, expected 2"; cat "$work/$name.err"; exit 1; }
+    grep -qF -- "$want" "$work/$name.err" ||
+        { echo "$name: stderr lacks: $want"; cat "$work/$name.err"; exit 1; }
+    [ "$(wc -l <"$work/$name.err")" -eq 1 ] || { echo "$name: not one line"; exit 1; }
+    [ ! -e "$work/$name" ] || { echo "$name: left $work/$name"; exit 1; }
+    ls "$work" | grep -q "^$name\.partial" && { echo "$name: left a partial folder"; exit 1; }
+    echo "$name: $(cat "$work/$name.err")"
+}
+
+# a misspelled vType id in [vtypes]: exit 2 at the config's line
+sed -e "s|^sumo_cfg = .*|sumo_cfg = $ex/merge.sumocfg|" -e 's/^truck = THV/truk = THV/' \
+    "$cfg" >"$work/typo.ini"
+line=$(grep -n '^truk = THV' "$work/typo.ini" | cut -d: -f1)
+expect_fail typo "$work/typo.ini:$line: [vtypes] truk = THV: the scenario has no vType 'truk'" \
+    "$work/typo.ini"
+# the same from --set: named as the override
+expect_fail typo_set "--set [vtypes] bus = THV: the scenario has no vType 'bus'" "$cfg" \
+    --set vtypes.bus=THV
+# an unmapped vType of the scenario
+grep -v '^truck = THV' "$work/typo.ini" | sed -e '/^truk/d' >"$work/unmapped.ini"
+expect_fail unmapped "the scenario's vType 'truck' is not mapped in [vtypes] and not one of ours" \
+    "$work/unmapped.ini"
+
+# a vehicle without a type (SUMO's DEFAULT_VEHTYPE) fails when it enters, naming it
+cat >"$work/notype.rou.xml" <<'XML'
+<routes>
+    <vType id="CAVu" length="5"/>
+    <route id="main" edges="up mid down"/>
+    <vehicle id="ours" type="CAVu" route="main" depart="0" departLane="best"/>
+    <vehicle id="plain" route="main" depart="3" departLane="best"/>
+</routes>
+XML
+cat >"$work/notype.sumocfg" <<XML
+<configuration><input><net-file value="$ex/merge.net.xml"/>
+<route-files value="$work/notype.rou.xml"/></input>
+<processing><step-method.ballistic value="true"/><collision.action value="warn"/></processing>
+<report><no-step-log value="true"/></report></configuration>
+XML
+printf '[run]\nduration_s = 60\n[scenario]\nsumo_cfg = %s\nlanes = 3\n[traffic]\nsource = routes\n' \
+    "$work/notype.sumocfg" >"$work/notype.ini"
+expect_fail notype "vehicle 'plain' (t = 3.0 s) has vType 'DEFAULT_VEHTYPE', which is not mapped" \
+    "$work/notype.ini"
+
+# our type name in the user's routes: driven as CAVu (DEFAULT_VEHTYPE mapped to THV)
+"$CAVPLATOON" run "$work/notype.ini" --set vtypes.DEFAULT_VEHTYPE=THV --out "$work/ours" \
+    >/dev/null
+/usr/bin/python3 - "$work/ours" <<'PY'
+import json, sys
+import xml.etree.ElementTree as ET
+run = sys.argv[1]
+s = json.load(open(run + "/summary.json"))
+modes = {}
+for _, el in ET.iterparse(run + "/fcd.xml"):
+    if el.tag == "vehicle" and el.get("ctrl") is not None:
+        modes.setdefault(el.get("id"), set()).add(el.get("ctrl"))
+assert modes["ours"] <= {"ACC", "CACC", "CACCu"}, modes
+assert modes["plain"] == {"HUMAN"}, modes
+assert s["vehicles_by_role"]["CAVu"] == 1 and s["vehicles_by_role"]["THV"] == 1, s
+print("type=\"CAVu\" in the user's routes: automated", sorted(modes["ours"]))
+PY
