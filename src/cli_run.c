@@ -26,6 +26,7 @@
 #include "cli.h"
 #include "config.h"
 #include "lanechange.h"
+#include "progress.h"
 #include "rundir.h"
 #include "sim.h"
 
@@ -497,7 +498,19 @@ static int run_child(const cp_config *cfg_in, int trace, int gui, const char *pa
             goto fail;
         }
     }
-    cp_sim_opts so = {.out_dir = partial, .gui = gui, .trace = trace_f};
+    /* on a terminal, a progress line (progress.h) on a copy of stderr, which SUMO's console
+    ** output replaces below; not on a terminal, nothing: logs and tests stay as they were */
+    cp_progress prog;
+    FILE *tty = NULL;
+    if (isatty(2)) {
+        int tfd = dup(2);
+        tty = tfd >= 0 ? fdopen(tfd, "w") : NULL;
+        if (tty == NULL && tfd >= 0) {
+            close(tfd);
+        }
+    }
+    cp_progress_init(&prog, tty, cfg.run.duration_s, NULL, NULL);
+    cp_sim_opts so = {.out_dir = partial, .gui = gui, .trace = trace_f, .progress = &prog};
     cp_run_result res;
     /* SUMO prints its warnings (emergency braking, ...) on stderr as well as into
     ** DIR/sumo.log; a headless run keeps the console for its own summary or error line and
@@ -512,6 +525,10 @@ static int run_child(const cp_config *cfg_in, int trace, int gui, const char *pa
         close(console);
     }
     rc = cp_sim_run(&cfg, &so, &res, &d);
+    cp_progress_finish(&prog); /* erased: the summary table or the error line follows */
+    if (tty != NULL) {
+        fclose(tty);
+    }
     if (saved_stderr >= 0) {
         fflush(stderr);
         dup2(saved_stderr, 2);

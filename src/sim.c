@@ -847,6 +847,7 @@ int cp_sim_run(const cp_config *cfg, const cp_sim_opts *o, cp_run_result *r, cp_
             goto done;
         }
         r->steps = k + 1;
+        cp_progress_update(o->progress, t); /* a terminal's progress line; NULL: quiet */
     }
     r->sim_time_s = t;
     /* vehicles SUMO still holds back: refused insertions (ours or from route files) */

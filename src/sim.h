@@ -16,6 +16,7 @@
 #include "config.h"
 #include "cp_err.h"
 #include "modes.h"
+#include "progress.h"
 
 /* What a run reports (summary.json). */
 typedef struct cp_run_result {
@@ -40,6 +41,7 @@ typedef struct cp_sim_opts {
     const char *out_dir;   /* where fcd.xml and trace go (must exist) */
     int gui;               /* start sumo-gui instead of sumo (libtraci build only) */
     FILE *trace;           /* per-tick trace of automated vehicles, or NULL */
+    cp_progress *progress; /* the progress line on a terminal, or NULL (progress.h) */
 } cp_sim_opts;
 
 /* Runs cfg to the end. Returns CP_OK, or an error with d filled (file:line when an input
