@@ -228,6 +228,21 @@ int sv_version(sv_sim *s, char *buf, size_t cap) {
     });
 }
 
+int sv_lib_version(char *buf, size_t cap) {
+#ifdef SV_USE_LIBTRACI
+    std::snprintf(buf, cap, "SUMO over libtraci");
+    return CP_ESTATE;
+#else
+    try { /* libsumo answers from its build constants, no simulation needed */
+        std::snprintf(buf, cap, "%s", lib::Simulation::getVersion().second.c_str());
+        return CP_OK;
+    } catch (...) {
+        std::snprintf(buf, cap, "SUMO");
+        return CP_ESUMO;
+    }
+#endif
+}
+
 int sv_step(sv_sim *s) {
     return sv_guard(s, [&] {
         lib::Simulation::step();

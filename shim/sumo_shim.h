@@ -80,6 +80,10 @@ const char *sv_errmsg(const sv_sim *s);
 /* SUMO's version string, e.g. "SUMO 1.15.0". */
 int sv_version(sv_sim *s, char *buf, size_t cap);
 
+/* The version of the linked libsumo ("SUMO 1.15.0") with no simulation open, for
+** `cavplatoon --version`. The libtraci build knows it only from a connected SUMO: CP_ESTATE. */
+int sv_lib_version(char *buf, size_t cap);
+
 /* Advances one step. */
 int sv_step(sv_sim *s);
 

@@ -188,13 +188,18 @@ signal.signal(signal.SIGTERM, _early_exit)
 signal.signal(signal.SIGINT, _early_exit)
 
 
-def run_main(prog, main, argv=None):
+def run_main(prog, main, argv=None, doc=None):
     """Runs main(argv) and exits with its status, turning every failure into one line on
-    stderr and the documented exit status (module comment)."""
+    stderr and the documented exit status (module comment). With doc (the tool's usage
+    text), -h or --help anywhere in argv prints doc on stdout and exits 0, running nothing."""
     signal.signal(signal.SIGTERM, _on_sigterm)
     signal.signal(signal.SIGINT, signal.default_int_handler)
+    args = sys.argv[1:] if argv is None else argv
+    if doc is not None and ("-h" in args or "--help" in args):
+        sys.stdout.write(doc.strip("\n") + "\n")
+        sys.exit(EXIT_OK)
     try:
-        rc = main(sys.argv[1:] if argv is None else argv)
+        rc = main(args)
     except InputError as e:
         rc = _fail(prog, str(e), EXIT_INPUT)
     except (KeyboardInterrupt, Interrupted):
