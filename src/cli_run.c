@@ -94,6 +94,14 @@ static void forward_signal(int sig) {
 static int run_child(const cp_config *cfg_in, int trace, int gui, const char *partial,
                      const char *final_dir, const char *config_path);
 
+/* The functionality the automated vehicles have: none of ours under cav.controller =
+** sumo-cacc. */
+static const char *functionality_name(const cp_config *c) {
+    return c->cav.controller == CP_CONTROLLER_SUMO_CACC
+               ? "n/a"
+               : cp_functionality_names[c->cav.functionality];
+}
+
 static json_t *summary_json(const cp_config *c, const cp_run_result *r, int interrupted) {
     json_t *j = json_object();
     /* an interrupted run is kept, marked so: its FCD and summary cover the time it ran */
@@ -101,8 +109,11 @@ static json_t *summary_json(const cp_config *c, const cp_run_result *r, int inte
     json_object_set_new(j, "seed", json_integer((json_int_t)c->traffic.seed));
     json_object_set_new(j, "sumo_seed", json_integer((json_int_t)r->sumo_seed));
     json_object_set_new(j, "sumo_version", json_string(r->sumo_version));
-    json_object_set_new(j, "functionality",
-                        json_string(cp_functionality_names[c->cav.functionality]));
+    /* who drives the automated vehicles: ours (with the [cav] functionality), or SUMO's own
+    ** CACC car-following model with no controller of ours, where no functionality of ours
+    ** applies (it is "n/a", whatever cav.functionality says) */
+    json_object_set_new(j, "controller", json_string(cp_controller_names[c->cav.controller]));
+    json_object_set_new(j, "functionality", json_string(functionality_name(c)));
     json_object_set_new(j, "cv_share", json_real(c->traffic.cav_share + c->traffic.chv_share));
     json_object_set_new(j, "cav_share", json_real(c->traffic.cav_share));
     json_object_set_new(j, "chv_share", json_real(c->traffic.chv_share));
@@ -185,7 +196,12 @@ static double summary_number(json_t *j, const char *path) {
 static void print_table(const cp_config *c, const cp_run_result *r, const char *out,
                         json_t *summary) {
     printf("cavplatoon run: %s\n", out);
-    printf("  %-28s %s\n", "functionality", cp_functionality_names[c->cav.functionality]);
+    if (c->cav.controller == CP_CONTROLLER_SUMO_CACC) {
+        printf("  %-28s n/a (controller sumo-cacc: SUMO's CACC model drives every automated "
+               "vehicle)\n", "functionality");
+    } else {
+        printf("  %-28s %s\n", "functionality", functionality_name(c));
+    }
     printf("  %-28s %llu (SUMO --seed %llu)\n", "seed", (unsigned long long)c->traffic.seed,
            r->sumo_seed);
     printf("  %-28s %d (%d leaders, %d automated, %d CHV, %d THV)\n", "vehicles", r->vehicles,

@@ -3,6 +3,7 @@
 
 #include <math.h>
 
+#include "cp_csv.h"
 #include "modes.h"
 
 cp_metrics_params cp_metrics_defaults(void) {
@@ -194,7 +195,7 @@ int cp_metrics_write_csv(FILE *f, const cp_metrics_vehicle *v, int n,
         cp_metrics_values x;
         cp_metrics_vehicle_values(&v[i], &x);
         if (ids != NULL) {
-            fputs(ids[i], f);
+            cp_csv_field(f, ids[i]); /* quoted if a user's id holds a comma */
         } else {
             fprintf(f, "%d", i);
         }

@@ -20,6 +20,11 @@
 
 #include "sim_int.h"
 
+/* A vehicle's SUMO id, for svis_events.csv (cp_svis_id_fn). */
+static const char *veh_id(int i, void *ctx) {
+    return ((const sim *)ctx)->v[i].id;
+}
+
 static int is_cooperative(cp_functionality f) {
     return f != CP_FUNC_AV;
 }
@@ -122,7 +127,7 @@ static cp_verdict classify(sim *s, veh *e, int r, int t, double t_state_s, int *
     if (cp_svis_target_event(st, (int)(e - s->v), true_sender, &ev)) {
         cp_svis_stats_add(&s->svis_stats, &ev);
         if (s->svis_events != NULL) {
-            cp_svis_event_csv_row(s->svis_events, &ev);
+            cp_svis_event_csv_row(s->svis_events, &ev, veh_id, (void *)s);
         }
     }
     return verdict;

@@ -18,6 +18,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "cp_csv.h"
 #include "rundir.h"
 #include "sim_int.h"
 
@@ -71,9 +72,13 @@ static void event_close(sim *s, veh *e, int k) {
         return;
     }
     double dt = s->cfg->run.step_s;
-    fprintf(f, "%s,%s,%s,%.1f,%.1f,%.1f,%s,%s", e->id, side_names[k], cp_lc_why_names[ev->why],
-            ev->t0_s, ev->last_s + dt, ev->ticks * dt, ev->target >= 0 ? s->v[ev->target].id : "",
-            ev->follower >= 0 ? s->v[ev->follower].id : "");
+    /* ids as SUMO has them, quoted if a user's id holds a comma (cp_csv.h) */
+    cp_csv_field(f, e->id);
+    fprintf(f, ",%s,%s,%.1f,%.1f,%.1f,", side_names[k], cp_lc_why_names[ev->why], ev->t0_s,
+            ev->last_s + dt, ev->ticks * dt);
+    cp_csv_field(f, ev->target >= 0 ? s->v[ev->target].id : NULL);
+    fputc(',', f);
+    cp_csv_field(f, ev->follower >= 0 ? s->v[ev->follower].id : NULL);
     csv_num(f, ev->gap_lead_m);
     csv_num(f, ev->gap_follow_m);
     csv_num(f, ev->need_follow_m);

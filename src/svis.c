@@ -6,6 +6,7 @@
 ** costs O(candidates + slots) and never allocates.
 */
 #include "svis.h"
+#include "cp_csv.h"
 
 #include <gsl/gsl_cdf.h>
 #include <gsl/gsl_sort.h>
@@ -401,11 +402,29 @@ int cp_svis_event_csv_header(FILE *f) {
     return n < 0 ? CP_EIO : CP_OK;
 }
 
-int cp_svis_event_csv_row(FILE *f, const cp_svis_event *ev) {
+/* ",<vehicle>": its id, its index without id_of, nothing for -1. */
+static int put_vehicle(FILE *f, int i, cp_svis_id_fn id_of, void *ctx, int comma) {
+    if (comma && fputc(',', f) == EOF) {
+        return -1;
+    }
+    if (i < 0) {
+        return 0;
+    }
+    if (id_of == NULL) {
+        return fprintf(f, "%d", i) < 0 ? -1 : 0;
+    }
+    return cp_csv_field(f, id_of(i, ctx));
+}
+
+int cp_svis_event_csv_row(FILE *f, const cp_svis_event *ev, cp_svis_id_fn id_of, void *ctx) {
     const char *role = ev->role >= 0 && ev->role < CP_SVIS_ROLE_COUNT
                            ? cp_svis_role_names[ev->role] : "?";
-    int n = fprintf(f, "%.3f,%d,%d,%s,%s,%d,%d,%d,%.3f,%d\n", ev->t_s, ev->ego, ev->target,
-                    role, cp_verdict_names[ev->verdict], ev->sender, ev->true_sender,
-                    ev->true_sender >= 0, ev->time_taken_s, ev->correct);
-    return n < 0 ? CP_EIO : CP_OK;
+    int bad = fprintf(f, "%.3f", ev->t_s) < 0;
+    bad |= put_vehicle(f, ev->ego, id_of, ctx, 1) != 0;
+    bad |= put_vehicle(f, ev->target, id_of, ctx, 1) != 0;
+    bad |= fprintf(f, ",%s,%s", role, cp_verdict_names[ev->verdict]) < 0;
+    bad |= put_vehicle(f, ev->sender, id_of, ctx, 1) != 0;
+    bad |= put_vehicle(f, ev->true_sender, id_of, ctx, 1) != 0;
+    bad |= fprintf(f, ",%d,%.3f,%d\n", ev->true_sender >= 0, ev->time_taken_s, ev->correct) < 0;
+    return bad ? CP_EIO : CP_OK;
 }

@@ -36,7 +36,7 @@
 **   v = p.perfect ? cp_svis_target_perfect(&st, true_sender, t_s)
 **                 : cp_svis_target_step(&st, &p, &radar, cands, n, t_s, dt_s);
 **   if (cp_svis_target_event(&st, ego, true_sender, &ev)) { cp_svis_stats_add(&stats, &ev);
-**                                                           cp_svis_event_csv_row(f, &ev); }
+**                                                           cp_svis_event_csv_row(f, &ev, id_of, ctx); }
 */
 #ifndef CP_SVIS_H
 #define CP_SVIS_H
@@ -276,8 +276,15 @@ void cp_svis_stats_rates(const cp_svis_stats *s, int role, double *er, double *u
 /* Writes the CSV header line of cp_svis_event_csv_row to f. Returns CP_OK or CP_EIO. */
 int cp_svis_event_csv_header(FILE *f);
 
+/* The vehicle id (SUMO's) of vehicle index i >= 0, for the CSV; ctx is the caller's. */
+typedef const char *(*cp_svis_id_fn)(int i, void *ctx);
+
 /* Writes ev as one CSV line: t_s,ego,target,role,verdict,sender,true_sender,connected,
-** time_taken_s,correct. Returns CP_OK or CP_EIO. */
-int cp_svis_event_csv_row(FILE *f, const cp_svis_event *ev);
+** time_taken_s,correct. The vehicles (ego, target, sender, true_sender) are named by
+** id_of(index, ctx), so that the file joins with the FCD and vehicles.csv (quoted when an
+** id holds a comma, cp_csv.h); with id_of NULL by their indices. A sender that does not
+** exist (-1: no sender identified, or a truly unconnected target) is an empty field.
+** Returns CP_OK or CP_EIO. */
+int cp_svis_event_csv_row(FILE *f, const cp_svis_event *ev, cp_svis_id_fn id_of, void *ctx);
 
 #endif

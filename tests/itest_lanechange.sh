@@ -52,19 +52,19 @@ def analyse(name, target):
              csv.DictReader(open(d + "/trace_automated.csv")) if r["id"] == "v002"]
     t_cacc = next(x for x, m in modes if m == "CACC")
     assert t_cacc >= t_lc, (name, t_cacc, t_lc)
-    tid = {"1": "lead1", "5": "v003"}[target]
-    gap_at_change = pos[(t_lc, tid)] - 5.0 - pos[(t_lc, "v002")]
+    # svis_events.csv names vehicles by their SUMO ids, as the FCD does
+    gap_at_change = pos[(t_lc, target)] - 5.0 - pos[(t_lc, "v002")]
     print("%s: left leader identified at %.1f s, lane change at %.1f s, CACC from %.1f s, "
           "gap to the new leader %.1f m" % (name, t_id, t_lc, t_cacc, gap_at_change))
     assert gap_at_change > 10.0, gap_at_change
     return t_id, t_lc, t_cacc, pos
 
-t_id, t_lc, t_cacc, _ = analyse("open", "1")
+t_id, t_lc, t_cacc, _ = analyse("open", "lead1")
 assert t_lc - t_id <= 0.3, (t_id, t_lc)          # changes as soon as the verdict is in
 assert t_cacc - t_lc <= 0.3, (t_lc, t_cacc)      # and CACC engages at once
 assert t_cacc <= 2 * 3.4 + 0.5, t_cacc           # within the identification time
 
-b_id, b_lc, b_cacc, pos = analyse("blocked", "5")
+b_id, b_lc, b_cacc, pos = analyse("blocked", "v003")
 gap0 = pos[(0.0, "v003")] - 5.0 - pos[(0.0, "v002")]
 assert gap0 < 0.0, gap0                           # the target gap was occupied at first
 assert b_lc > t_lc, (b_lc, t_lc)                  # so the ego waited

@@ -513,6 +513,20 @@ static void test_statistics(void **state) {
     assert_near(sm.median_s, 4.0, 1e-12);
 }
 
+/* Ids as a user's route file may have them: vehicle 7's holds a comma and quotes. */
+static const char *test_id(int i, void *ctx) {
+    (void)ctx;
+    static char buf[4][32];
+    static int k;
+    char *b = buf[k++ % 4];
+    if (i == 7) {
+        snprintf(b, 32, "a,\"7\"");
+    } else {
+        snprintf(b, 32, "car.%d", i);
+    }
+    return b;
+}
+
 static void test_csv(void **state) {
     (void)state;
     char path[64];
@@ -523,17 +537,28 @@ static void test_csv(void **state) {
                         .verdict = CP_VERDICT_CONNECTED, .sender = 7, .true_sender = 7,
                         .time_taken_s = 6.8, .correct = 1};
     assert_int_equal(cp_svis_event_csv_header(f), CP_OK);
-    assert_int_equal(cp_svis_event_csv_row(f, &ev), CP_OK);
+    assert_int_equal(cp_svis_event_csv_row(f, &ev, NULL, NULL), CP_OK);
+    /* named by SUMO id; no sender and no true sender are empty; a comma in an id quoted */
+    cp_svis_event un = {.t_s = 1.0, .ego = 4, .target = 2, .role = CP_SVIS_ROLE_FRONT,
+                        .verdict = CP_VERDICT_UNCONNECTED, .sender = -1, .true_sender = -1,
+                        .time_taken_s = 0.5, .correct = 1};
+    assert_int_equal(cp_svis_event_csv_row(f, &ev, test_id, NULL), CP_OK);
+    assert_int_equal(cp_svis_event_csv_row(f, &un, test_id, NULL), CP_OK);
     fclose(f);
     f = fopen(path, "r");
-    char line1[256], line2[256];
+    char line1[256], line2[256], line3[256], line4[256];
     assert_non_null(fgets(line1, sizeof line1, f));
     assert_non_null(fgets(line2, sizeof line2, f));
+    assert_non_null(fgets(line3, sizeof line3, f));
+    assert_non_null(fgets(line4, sizeof line4, f));
     fclose(f);
     remove(path);
     assert_string_equal(line1, "t_s,ego,target,role,verdict,sender,true_sender,connected,"
                                "time_taken_s,correct\n");
     assert_string_equal(line2, "12.300,4,7,second,connected,7,7,1,6.800,1\n");
+    assert_string_equal(line3, "12.300,car.4,\"a,\"\"7\"\"\",second,connected,\"a,\"\"7\"\"\","
+                               "\"a,\"\"7\"\"\",1,6.800,1\n");
+    assert_string_equal(line4, "1.000,car.4,car.2,front,unconnected,,,0,0.500,1\n");
 }
 
 int main(void) {
