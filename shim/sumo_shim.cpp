@@ -393,6 +393,13 @@ int sv_freeze_lanes(sv_sim *s, const char *id) {
     });
 }
 
+int sv_own_lane_changes(sv_sim *s, const char *id) {
+    return sv_guard(s, [&] {
+        lib::Vehicle::setLaneChangeMode(id, 1621);
+        return CP_OK;
+    });
+}
+
 int sv_set_speed(sv_sim *s, const char *id, double v_mps) {
     return sv_guard(s, [&] {
         lib::Vehicle::setSpeed(id, v_mps);

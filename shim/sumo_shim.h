@@ -127,6 +127,10 @@ int sv_take_control(sv_sim *s, const char *id);
 /* Forbids a human-driven vehicle every lane change of its own (lane-change mode 0). */
 int sv_freeze_lanes(sv_sim *s, const char *id);
 
+/* Gives a vehicle back SUMO's own lane changing (lane-change mode 1621, SUMO's default: its
+** vType's lane-change model), e.g. after sv_take_control. */
+int sv_own_lane_changes(sv_sim *s, const char *id);
+
 /* Commands the speed to reach by the end of the next step [m/s]. */
 int sv_set_speed(sv_sim *s, const char *id, double v_mps);
 

@@ -16,8 +16,9 @@
 ** with model = sumo SUMO drives it entirely as the vType says (its car-following and
 ** lane-change models, its own tau; no headway draw, no lane freeze, no CHV type switch: a
 ** CHV of the user's only adds its V2V broadcast, and perceives as its vType does). With
-** model = paper the paper's driver replaces its car-following (as for ours, lanes frozen:
-** that driver has no lane changes), but its vType (length, ...) is kept.
+** model = paper the paper's driver replaces its car-following only: its vType (length, ...)
+** and its lane changing stay SUMO's (ours are frozen: the paper's driver has no lane
+** changes; the user's network may need them, a lane that ends at a merge).
 **
 ** [human] model = paper: the paper's delayed noisy IDM (human.h: 0.9 s dead time, TTC
 ** emergency braking, Wiener estimation errors) computed here and imposed through the shim
@@ -42,7 +43,10 @@ int sim_human_depart(sim *s, veh *v) {
     if (is_paper(s)) {
         int rc = sv_take_control(s->sumo, v->id);
         if (rc == CP_OK) {
-            rc = sv_freeze_lanes(s->sumo, v->id);
+            /* the user's vType keeps its lane changing (the paper's driver has none: frozen
+            ** lanes would leave it stuck where its lane ends, e.g. at a merge) */
+            rc = v->own_type ? sv_own_lane_changes(s->sumo, v->id)
+                             : sv_freeze_lanes(s->sumo, v->id);
         }
         const char *paper_type = v->kind == CP_KIND_CHV ? "CHV@paper" : "THV@paper";
         int exists = 0;

@@ -81,6 +81,18 @@ int sim_vtypes_check(sim *s, cp_diag *d) {
                                e->id, have);
         }
     }
+    if (s->cfg->cav.controller == CP_CONTROLLER_SUMO_CACC) {
+        int found = 0;
+        for (size_t k = 0; k < n && !found; k++) {
+            found = strcmp(s->idbuf[k], "SUMO_CACC") == 0;
+        }
+        if (!found) {
+            return cp_diag_set(d, CP_EINVAL, NULL, 0, "cav.controller = sumo-cacc hands the "
+                               "automated vehicles to the project's vType SUMO_CACC, which "
+                               "the scenario lacks (add sumo_scenarios/us101/vtypes.add.xml "
+                               "to its additional files)");
+        }
+    }
     for (size_t k = 0; k < n; k++) {
         const char *t = s->idbuf[k];
         if (sumo_default(t) || ours_internal(t) || cp_vtype_is_ours(t) ||

@@ -9,7 +9,9 @@
 # - a misspelled mapped id is exit 2 naming the config file and line; an unmapped vType of
 #   the scenario is exit 2 naming it; a vehicle of SUMO's DEFAULT_VEHTYPE (no type) stops
 #   the run with exit 2 when it enters, naming it; nothing is left at --out;
-# - a route vehicle of type="CAVu" (our type name, defined by the user) is driven as CAVu.
+# - a route vehicle of type="CAVu" (our type name, defined by the user) is driven as CAVu;
+# - with [human] model = paper the user's trucks still merge (SUMO's lane changing kept);
+#   cav.controller = sumo-cacc without the project's SUMO_CACC vType is exit 2.
 set -euo pipefail
 : "${CAVPLATOON:?}" "${CP_SOURCE_DIR:?}"
 export SUMO_HOME=${SUMO_HOME:-/usr/share/sumo}
@@ -74,6 +76,22 @@ assert s["collisions"] == 0 and s["insertion_refused"] == 0, s
 print("example_merge: roles", r, "FCD", dict(kinds))
 PY
 
+# [human] model = paper replaces the car-following of the user's humans only: they keep
+# SUMO's lane changing, so the trucks starting in the lane that ends get past the merge
+"$CAVPLATOON" run "$cfg" --set human.model=paper --set run.duration_s=40 \
+    --out "$work/paper" >/dev/null
+/usr/bin/python3 - "$work/paper" <<'PY'
+import sys
+import xml.etree.ElementTree as ET
+last = {}
+for _, el in ET.iterparse(sys.argv[1] + "/fcd.xml"):
+    if el.tag == "vehicle" and el.get("id").startswith("truck."):
+        last[el.get("id")] = el.get("lane")
+# truck.0 departs at 0 s on up_0 and reaches the merge (600 m) at about 25 s
+assert last["truck.0"].startswith(("mid_", "down_", ":")), last
+print("model = paper: truck.0 got past the merge, on", last["truck.0"])
+PY
+
 expect_fail() { # name, expected stderr text, cavplatoon arguments...
     local name=$1 want=$2
     shift 2
@@ -99,6 +117,9 @@ expect_fail typo "$work/typo.ini:$line: [vtypes] truk = THV: the scenario has no
 # the same from --set: named as the override
 expect_fail typo_set "--set [vtypes] bus = THV: the scenario has no vType 'bus'" "$cfg" \
     --set vtypes.bus=THV
+# sumo-cacc needs the project's SUMO_CACC vType, which the user's scenario lacks
+expect_fail sumocacc "cav.controller = sumo-cacc hands the automated vehicles to the project's vType SUMO_CACC" \
+    "$cfg" --set cav.controller=sumo-cacc
 # an unmapped vType of the scenario
 grep -v '^truck = THV' "$work/typo.ini" | sed -e '/^truk/d' >"$work/unmapped.ini"
 expect_fail unmapped "the scenario's vType 'truck' is not mapped in [vtypes] and not one of ours" \
