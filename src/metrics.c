@@ -188,9 +188,9 @@ static void put_num(FILE *f, double x) {
 }
 
 int cp_metrics_write_csv(FILE *f, const cp_metrics_vehicle *v, int n,
-                         const char *const *ids, cp_diag *d) {
+                         const char *const *ids, const char *const *roles, cp_diag *d) {
     fprintf(f, "id,kind,time_s,platooning_utilization,max_unsafe_spacing_error_m,"
-               "accel_rms_mps2,min_speed_mps,fuel_l,distance_m,fuel_l_per_100km\n");
+               "accel_rms_mps2,min_speed_mps,fuel_l,distance_m,fuel_l_per_100km,role\n");
     for (int i = 0; i < n; i++) {
         cp_metrics_values x;
         cp_metrics_vehicle_values(&v[i], &x);
@@ -208,7 +208,7 @@ int cp_metrics_write_csv(FILE *f, const cp_metrics_vehicle *v, int n,
         put_num(f, x.fuel_l);
         put_num(f, x.distance_m);
         put_num(f, x.fuel_l_per_100km);
-        fputc('\n', f);
+        fprintf(f, ",%s\n", roles != NULL ? roles[i] : "");
     }
     if (ferror(f)) {
         return cp_diag_set(d, CP_EIO, NULL, 0, "cannot write the per-vehicle CSV");

@@ -118,11 +118,12 @@ void cp_metrics_aggregate(cp_metrics_summary *out, const cp_metrics_vehicle *v, 
 const char *cp_metrics_kind_name(cp_kind kind);
 
 /* Writes the per-vehicle CSV to f: a header line, then one row per vehicle with id, kind,
-** counted time and every cp_metrics_values field (NAN written as an empty field). ids[i]
-** names vehicle i; when ids is NULL the index is written. Returns CP_OK or CP_EIO with d
-** filled. */
+** counted time, every cp_metrics_values field (NAN written as an empty field) and, last,
+** its role (roles[i]: THV, CHV, AV, CAV, CAVu, CAVu-LC, LEAD; empty when roles is NULL).
+** ids[i] names vehicle i; when ids is NULL the index is written. Returns CP_OK or CP_EIO
+** with d filled. */
 int cp_metrics_write_csv(FILE *f, const cp_metrics_vehicle *v, int n,
-                         const char *const *ids, cp_diag *d);
+                         const char *const *ids, const char *const *roles, cp_diag *d);
 
 /* One set's values as the JSON object of metrics.cav (NAN as null); NULL when jansson
 ** cannot allocate. */

@@ -237,15 +237,19 @@ int sim_report(sim *s, cp_diag *d) {
 
     cp_metrics_vehicle *mv = malloc((size_t)s->nv * sizeof *mv);
     const char **ids_v = malloc((size_t)s->nv * sizeof *ids_v);
-    if (mv == NULL || ids_v == NULL) {
+    const char **roles_v = malloc((size_t)s->nv * sizeof *roles_v);
+    if (mv == NULL || ids_v == NULL || roles_v == NULL) {
         free(mv);
         free(ids_v);
+        free(roles_v);
         json_decref(j);
         return cp_diag_set(d, CP_ENOMEM, NULL, 0, "out of memory");
     }
     for (int i = 0; i < s->nv; i++) {
         mv[i] = s->v[i].metrics;
         ids_v[i] = s->v[i].id;
+        int role = cp_role_of(s->v[i].kind, s->v[i].func);
+        roles_v[i] = role >= 0 ? cp_role_names[role] : "LEAD";
     }
     cp_metrics_summary ms;
     cp_metrics_aggregate(&ms, mv, s->nv);
@@ -270,7 +274,7 @@ int sim_report(sim *s, cp_diag *d) {
     if (rc == CP_OK && f == NULL) {
         rc = cp_diag_set(d, CP_ERR, path, 0, "cannot write");
     } else if (rc == CP_OK) {
-        int wrc = cp_metrics_write_csv(f, mv, s->nv, ids_v, d);
+        int wrc = cp_metrics_write_csv(f, mv, s->nv, ids_v, roles_v, d);
         rc = cp_rundir_close(f, path, wrc == CP_OK ? d : NULL);
         if (wrc != CP_OK) {
             rc = cp_diag_set(d, CP_ERR, path, 0, "cannot write");
@@ -278,6 +282,7 @@ int sim_report(sim *s, cp_diag *d) {
     }
     free(mv);
     free(ids_v);
+    free(roles_v);
     if (rc != CP_OK) {
         json_decref(j);
         return rc;

@@ -70,6 +70,15 @@ by = s["metrics"]["by_role"]
 assert by["CAVu"]["vehicles"] == r["CAVu"] and by["CAV"]["vehicles"] == r["CAV"], by
 assert by["THV"]["platooning_utilization"] is None and by["AV"]["vehicles"] == 0, by
 assert 0 < by["CAVu"]["platooning_utilization"] <= 1, by["CAVu"]
+# vehicles.csv: one row per vehicle, its role as counted
+import csv
+rows = list(csv.DictReader(open(run + "/vehicles.csv")))
+assert collections.Counter(row["role"] for row in rows) == collections.Counter(
+    {k: v for k, v in r.items() if v}), rows[:3]
+for row in rows:
+    t = row["id"].split(".")[0]
+    assert row["role"] == {"auto": "CAVu", "truck": "THV"}.get(t, row["role"]), row
+    assert (row["role"] in ("CAV", "CAVu")) == (row["kind"] == "automated"), row
 # the automated vehicles never change lanes here (CAV, CAVu): edge crossings do not count
 assert s["lane_changes"]["total"] == 0, s["lane_changes"]
 assert s["collisions"] == 0 and s["insertion_refused"] == 0, s

@@ -175,17 +175,18 @@ static void test_csv(void **state) {
     cp_metrics_vehicle_init(&v[1], CP_KIND_THV, 1.5, 2.0);
     feed_const(&v[1], &p, 10, 0.0, 50.0, CP_CTRL_HUMAN);
     const char *ids[] = {"a.0", "t.1"};
+    const char *roles[] = {"CAVu", "THV"};
     FILE *f = tmpfile();
     assert_non_null(f);
     cp_diag d;
     cp_diag_clear(&d);
-    assert_int_equal(cp_metrics_write_csv(f, v, 2, ids, &d), CP_OK);
+    assert_int_equal(cp_metrics_write_csv(f, v, 2, ids, roles, &d), CP_OK);
     rewind(f);
     char line[512];
     assert_non_null(fgets(line, sizeof line, f));
     assert_string_equal(line, "id,kind,time_s,platooning_utilization,"
                               "max_unsafe_spacing_error_m,accel_rms_mps2,min_speed_mps,"
-                              "fuel_l,distance_m,fuel_l_per_100km\n");
+                              "fuel_l,distance_m,fuel_l_per_100km,role\n");
     assert_non_null(fgets(line, sizeof line, f));
     /* 1 s, all CACC, E = 3, RMS 0, v_min 20, distance 20 m */
     assert_true(strncmp(line, "a.0,automated,1,1,3,0,20,", 25) == 0);
@@ -193,7 +194,7 @@ static void test_csv(void **state) {
     /* parked: distance 0 and an empty L/100 km field */
     size_t len = strlen(line);
     assert_true(strncmp(line, "t.1,thv,1,0,0,0,0,", 18) == 0);
-    assert_true(len >= 4 && strcmp(line + len - 4, ",0,\n") == 0);
+    assert_true(len >= 8 && strcmp(line + len - 8, ",0,,THV\n") == 0);
     assert_null(fgets(line, sizeof line, f));
     fclose(f);
 }
