@@ -150,8 +150,7 @@ typedef struct sim {
 } sim;
 
 /* traffic.source = routes, before the first step (sim_vtypes.c): every [vtypes] id must be
-** a vType of the scenario (else CP_EINVAL at the config line), and every vType SUMO has
-** read must be mapped or ours (else CP_EINVAL naming it). */
+** a vType of the scenario (else CP_EINVAL at the config line); sumo-cacc needs SUMO_CACC. */
 int sim_vtypes_check(sim *s, cp_diag *d);
 
 /* The role of the vehicle `id` of vType `type` entering from the route files, drawn with

@@ -10,8 +10,10 @@
 ** that SUMO drives as their vType says).
 **
 ** Before the first step the mapping is checked against the vTypes SUMO has read: a mapped id
-** the scenario lacks is a misspelling (exit 2 at its config line), and an unmapped vType of
-** the user's stops the run at t = 0 rather than when its first vehicle enters.
+** the scenario lacks is a misspelling (exit 2 at its config line). An unmapped vType is only
+** an error when a vehicle of it enters: SUMO's list of vTypes also holds the ids of
+** vTypeDistributions (whose vehicles enter with a member's vType, the id to map) and vTypes
+** no vehicle uses, neither of which needs a role.
 */
 #include <stdio.h>
 #include <stdlib.h>
@@ -23,19 +25,6 @@
 ** fail at entry, naming DEFAULT_VEHTYPE, unless it is mapped). */
 static int sumo_default(const char *type) {
     return strncmp(type, "DEFAULT_", 8) == 0;
-}
-
-/* Our vTypes that no route vehicle should use but the scenario may load (the corridor's
-** vtypes.add.xml): not reported as unmapped at the start; a vehicle of one fails at entry. */
-static int ours_internal(const char *type) {
-    static const char *const names[] = {"CHV_EXACT", "LEAD", "SUMO_CACC", "THV@paper",
-                                        "CHV@paper"};
-    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
-        if (strcmp(names[i], type) == 0) {
-            return 1;
-        }
-    }
-    return 0;
 }
 
 /* "the scenario's vTypes: a, b, c" (SUMO's DEFAULT_* left out), cut to fit cap. */
@@ -92,19 +81,6 @@ int sim_vtypes_check(sim *s, cp_diag *d) {
                                "the scenario lacks (add sumo_scenarios/us101/vtypes.add.xml "
                                "to its additional files)");
         }
-    }
-    for (size_t k = 0; k < n; k++) {
-        const char *t = s->idbuf[k];
-        if (sumo_default(t) || ours_internal(t) || cp_vtype_is_ours(t) ||
-            cp_vtypes_find(m, t) != NULL) {
-            continue;
-        }
-        return cp_diag_set(d, CP_EINVAL, NULL, 0,
-                           "the scenario's vType '%s' is not mapped in [vtypes] and not one "
-                           "of ours: add '%s = THV' (humans SUMO drives as the vType says), "
-                           "'%s = draw' (roles drawn with the shares) or an automated role "
-                           "(AV, CAV, CAVu, CAVu-LC) to the configuration's [vtypes]",
-                           t, t, t);
     }
     return CP_OK;
 }

@@ -6,9 +6,10 @@
 #   HUMAN, a car is automated in all its rows or in none; summary.json counts the roles as
 #   the FCD shows them (CAVu = the autos, CAV = the automated cars), each vehicle keeps its
 #   own vType (no project type appears), and crossing from edge to edge is no lane change;
-# - a misspelled mapped id is exit 2 naming the config file and line; an unmapped vType of
-#   the scenario is exit 2 naming it; a vehicle of SUMO's DEFAULT_VEHTYPE (no type) stops
-#   the run with exit 2 when it enters, naming it; nothing is left at --out;
+# - a misspelled mapped id is exit 2 naming the config file and line; a vehicle of an
+#   unmapped vType, or of SUMO's DEFAULT_VEHTYPE (no type), stops the run with exit 2 when it
+#   enters, naming it and its vType; nothing is left at --out; a vTypeDistribution's
+#   members are mapped, its own id needs no entry;
 # - a route vehicle of type="CAVu" (our type name, defined by the user) is driven as CAVu;
 # - with [human] model = paper the user's trucks still merge (SUMO's lane changing kept);
 #   cav.controller = sumo-cacc without the project's SUMO_CACC vType is exit 2.
@@ -131,9 +132,20 @@ expect_fail sumocacc "cav.controller = sumo-cacc hands the automated vehicles to
     "$cfg" --set cav.controller=sumo-cacc
 # an unmapped vType of the scenario
 grep -v '^truck = THV' "$work/typo.ini" | sed -e '/^truk/d' >"$work/unmapped.ini"
-expect_fail unmapped "the scenario's vType 'truck' is not mapped in [vtypes] and not one of ours" \
+expect_fail unmapped "vehicle 'truck.0' (t = 0.0 s) has vType 'truck', which is not mapped in [vtypes] and not one of ours" \
     "$work/unmapped.ini"
 
+# a vTypeDistribution: its vehicles enter with a member's vType; the members are mapped
+cat >"$work/dist.rou.xml" <<'XML'
+<routes>
+    <vTypeDistribution id="mix">
+        <vType id="carA" probability="0.5"/>
+        <vType id="carB" probability="0.5"/>
+    </vTypeDistribution>
+    <route id="main" edges="up mid down"/>
+    <flow id="f" type="mix" route="main" begin="0" end="20" vehsPerHour="1800" departLane="best"/>
+</routes>
+XML
 # a vehicle without a type (SUMO's DEFAULT_VEHTYPE) fails when it enters, naming it
 cat >"$work/notype.rou.xml" <<'XML'
 <routes>
@@ -153,6 +165,24 @@ printf '[run]\nduration_s = 60\n[scenario]\nsumo_cfg = %s\nlanes = 3\n[traffic]\
     "$work/notype.sumocfg" >"$work/notype.ini"
 expect_fail notype "vehicle 'plain' (t = 3.0 s) has vType 'DEFAULT_VEHTYPE', which is not mapped" \
     "$work/notype.ini"
+
+sed -e "s|notype.rou.xml|dist.rou.xml|" "$work/notype.sumocfg" >"$work/dist.sumocfg"
+printf '[run]\nduration_s = 30\n[scenario]\nsumo_cfg = %s\nlanes = 3\n[traffic]\nsource = routes\n[vtypes]\ncarA = CAV\ncarB = THV\n' \
+    "$work/dist.sumocfg" >"$work/dist.ini"
+"$CAVPLATOON" run "$work/dist.ini" --out "$work/dist" >/dev/null
+/usr/bin/python3 - "$work/dist" <<'PY'
+import json, sys
+import xml.etree.ElementTree as ET
+run = sys.argv[1]
+r = json.load(open(run + "/summary.json"))["vehicles_by_role"]
+types = {}
+for _, el in ET.iterparse(run + "/fcd.xml"):
+    if el.tag == "vehicle" and el.get("ctrl") is not None:
+        types.setdefault(el.get("type"), set()).add(el.get("ctrl"))
+assert types["carA"] <= {"ACC", "CACC", "CACCu"} and types["carB"] == {"HUMAN"}, types
+assert r["CAV"] > 0 and r["THV"] > 0 and r["CAV"] + r["THV"] == sum(r.values()), r
+print("vTypeDistribution members mapped:", r)
+PY
 
 # our type name in the user's routes: driven as CAVu (DEFAULT_VEHTYPE mapped to THV)
 "$CAVPLATOON" run "$work/notype.ini" --set vtypes.DEFAULT_VEHTYPE=THV --out "$work/ours" \
