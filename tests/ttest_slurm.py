@@ -196,6 +196,10 @@ class SlurmTest(unittest.TestCase):
             self.assertEqual(same, other, rid)
         metric_like = [k for k in a[rid] if k.startswith(("cav_", "all_", "mode_share"))]
         self.assertTrue(metric_like, "no metric columns to compare")
+        # the same verdict from the tool the README documents for this comparison
+        d = sh([PY, os.path.join(SRC, "tools", "sweep-diff"), par, slu])
+        self.assertEqual(d.returncode, 0, d.stdout + d.stderr)
+        self.assertIn("identical: 8 runs", d.stdout)
 
 
 if __name__ == "__main__":
