@@ -199,6 +199,10 @@ static void print_table(const cp_config *c, const cp_run_result *r, const char *
     if (c->cav.controller == CP_CONTROLLER_SUMO_CACC) {
         printf("  %-28s n/a (controller sumo-cacc: SUMO's CACC model drives every automated "
                "vehicle)\n", "functionality");
+    } else if (c->vtypes.n > 0) {
+        /* [vtypes]: cav.functionality is that of the vehicles drawn automated only */
+        printf("  %-28s %s for the drawn automated vehicles (by role below)\n",
+               "functionality", functionality_name(c));
     } else {
         printf("  %-28s %s\n", "functionality", functionality_name(c));
     }
