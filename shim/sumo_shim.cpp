@@ -541,3 +541,58 @@ int sv_type_value(sv_sim *s, const char *type, const char *attr, char *buf, size
 }
 
 } // extern "C"
+
+/* sumo-gui view (libtraci only; the in-process libsumo build has no view, and these calls
+** do nothing there). */
+int sv_gui_follow(sv_sim *s, const char *id, double window_m) {
+#ifdef SV_USE_LIBTRACI
+    return sv_guard(s, [&] {
+        const std::string view = "View #0";
+        libsumo::TraCIPosition p = lib::Vehicle::getPosition(id);
+        double h = window_m / 2.0;
+        lib::GUI::setBoundary(view, p.x - h, p.y - h, p.x + h, p.y + h);
+        lib::GUI::trackVehicle(view, id);
+        return CP_OK;
+    });
+#else
+    (void)s, (void)id, (void)window_m;
+    return CP_OK;
+#endif
+}
+
+int sv_gui_legend(sv_sim *s, int n, const char *const *labels, const int (*rgb)[3],
+                  int add) {
+#ifdef SV_USE_LIBTRACI
+    return sv_guard(s, [&] {
+        const std::string view = "View #0";
+        libsumo::TraCIPositionVector b = lib::GUI::getBoundary(view);
+        if (b.value.size() < 2) {
+            return CP_OK;
+        }
+        double x0 = b.value[0].x, y0 = b.value[0].y, x1 = b.value[1].x, y1 = b.value[1].y;
+        double h = y1 - y0, w = x1 - x0;
+        for (int i = 0; i < n; i++) {
+            /* a dot in the mode's colour, and beside it a transparent POI whose type (the
+            ** text the view settings show) is the label: a POI's text is centred on it */
+            std::string dot = std::string("cavplatoon legend ") + labels[i];
+            std::string text = dot + " (text)";
+            double x = x0 + 0.02 * w, y = y1 - (0.06 + 0.04 * i) * h;
+            double tx = x + 0.05 * w, ty = y + 0.012 * h;
+            if (add) {
+                lib::POI::add(dot, x, y,
+                              libsumo::TraCIColor(rgb[i][0], rgb[i][1], rgb[i][2], 255), "",
+                              100);
+                lib::POI::add(text, tx, ty, libsumo::TraCIColor(255, 255, 255, 0), labels[i],
+                              100);
+            } else {
+                lib::POI::setPosition(dot, x, y);
+                lib::POI::setPosition(text, tx, ty);
+            }
+        }
+        return CP_OK;
+    });
+#else
+    (void)s, (void)n, (void)labels, (void)rgb, (void)add;
+    return CP_OK;
+#endif
+}

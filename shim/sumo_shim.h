@@ -177,6 +177,16 @@ int sv_set_color(sv_sim *s, const char *id, int r, int g, int b, int a);
 ** through VehicleType::getParameter ("carFollowModel.<attr>"). For checking vType files. */
 int sv_type_value(sv_sim *s, const char *type, const char *attr, char *buf, size_t cap);
 
+/* sumo-gui only (the libtraci build; elsewhere these return CP_OK and do nothing). Shows a
+** window of window_m around vehicle id and keeps it in view (GUI.trackVehicle). */
+int sv_gui_follow(sv_sim *s, const char *id, double window_m);
+
+/* Puts a legend in the view's top-left corner: one POI per label in its colour, named by its
+** type (the view settings show POI types): add = 1 adds them, add = 0 moves them to where
+** the view is now. */
+int sv_gui_legend(sv_sim *s, int n, const char *const *labels, const int (*rgb)[3],
+                  int add);
+
 #ifdef __cplusplus
 }
 #endif

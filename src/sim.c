@@ -7,20 +7,13 @@
 #include <string.h>
 #include <time.h>
 
+#include "mode_colours.h"
 #include "rundir.h"
+#include "sim_gui.h"
 #include "sim_int.h"
 #include "stitch.h"
 
 volatile sig_atomic_t cp_sim_stop_requested = 0;
-
-/* Colours by control mode, for sumo-gui (FCD carries ctrl and ctrl_id). */
-static const int ctrl_rgb[][3] = {
-    {255, 140, 0},   /* ACC: orange */
-    {0, 170, 0},     /* CACC: green */
-    {0, 180, 200},   /* CACCu: teal */
-    {170, 170, 170}, /* HUMAN (THV); CHVs are drawn light blue */
-    {40, 40, 40},    /* LEAD */
-};
 
 int sim_index(const sim *s, const char *id) {
     return cp_idmap_get(&s->ids, id);
@@ -344,11 +337,9 @@ int sim_set_ctrl(sim *s, veh *v, cp_ctrl ctrl) {
         rc = sv_set_param(s->sumo, v->id, "ctrl_id", num);
     }
     if (rc == CP_OK) {
-        const int *rgb = ctrl_rgb[ctrl];
-        if (v->kind == CP_KIND_CHV) {
-            static const int chv_rgb[3] = {90, 160, 255};
-            rgb = chv_rgb;
-        }
+        /* the colours of sumo-gui, plot-fcd and replay (mode_colours.h) */
+        const int *rgb = cp_mode_rgb[ctrl == CP_CTRL_HUMAN && v->kind == CP_KIND_CHV
+                                         ? CP_COLOUR_CHV : (int)ctrl];
         rc = sv_set_color(s->sumo, v->id, rgb[0], rgb[1], rgb[2], 255);
     }
     v->ctrl = ctrl;
@@ -374,6 +365,9 @@ static int on_departed(sim *s, veh *v, double t_s, cp_diag *d) {
     }
     if (rc == CP_OK) {
         rc = sim_set_ctrl(s, v, v->ctrl);
+    }
+    if (rc == CP_OK && s->opts->gui) {
+        rc = cp_gui_departed(&s->gui, s->sumo, v->id, v->kind == CP_KIND_AUTO);
     }
     return rc == CP_OK ? CP_OK : sumo_fail(s, rc, "cannot configure a departed vehicle", d);
 }
@@ -695,6 +689,17 @@ static int open_sumo(sim *s, cp_diag *d) {
         argv[argc++] = "true";
         argv[argc++] = "--quit-on-end";
         argv[argc++] = "true";
+        /* a view on the vehicles with a legend (sim_gui.h), in a window large enough */
+        int grc = cp_gui_write_settings(&s->gui, s->opts->out_dir, d);
+        if (grc != CP_OK) {
+            return grc;
+        }
+        argv[argc++] = "--gui-settings-file";
+        argv[argc++] = s->gui.path;
+        argv[argc++] = "--window-size";
+        argv[argc++] = "1240,760";
+        argv[argc++] = "--window-pos";
+        argv[argc++] = "10,10";
     }
     int rc = sv_open(&s->sumo, argc, argv, d);
     if (rc != CP_OK) {
@@ -706,6 +711,7 @@ static int open_sumo(sim *s, cp_diag *d) {
 
 static void sim_free(sim *s) {
     sv_close(s->sumo);
+    cp_gui_done(&s->gui);
     if (s->profiles != NULL) {
         for (int l = 0; l < s->nprofiles; l++) {
             cp_profile_free(&s->profiles[l]);
@@ -844,6 +850,10 @@ int cp_sim_run(const cp_config *cfg, const cp_sim_opts *o, cp_run_result *r, cp_
             goto done;
         }
         if ((rc = sv_time(s.sumo, &t)) != CP_OK || (rc = after_step(&s, t, d)) != CP_OK) {
+            goto done;
+        }
+        if (o->gui && (rc = cp_gui_step(&s.gui, s.sumo)) != CP_OK) {
+            rc = sumo_fail(&s, rc, "gui legend", d);
             goto done;
         }
         r->steps = k + 1;

@@ -19,6 +19,7 @@
 #include "powertrain.h"
 #include "profile.h"
 #include "sim.h"
+#include "sim_gui.h"
 #include "sumo_shim.h"
 #include "svis.h"
 #include "v2v.h"
@@ -110,6 +111,7 @@ typedef struct sim {
     cp_rng entry_rng;   /* source = routes: kinds drawn at entry */
     cp_rng tau_rng;     /* and the drivers' headways */
     cp_idmap ids;
+    cp_gui_view gui;    /* --gui: the sumo-gui view (sim_gui.h) */
     cp_profile *profiles;
     sv_vehicle *snap;
     size_t snap_cap, nsnap;

@@ -9,7 +9,10 @@ Two checks, with configs/default.ini shortened to 20 s of simulated time:
      exits 0; while it runs, screenshots of the root window are taken with ImageMagick's
      `import -window root`, and the last one showing something other than the empty black
      root window is kept as $CP_BUILD_DIR/ttest_gui/gui.png; afterwards the run folder holds
-     summary.json (status complete, 200 steps of 0.1 s), config.ini and fcd.xml.
+     summary.json (status complete, 200 steps of 0.1 s), config.ini and fcd.xml, and not the
+     view settings file. In the kept screenshot (issue 18 item 3) the legend's top-left
+     corner shows every mode colour of src/mode_colours.h, and vehicles in those colours are
+     in view (the view follows the first automated vehicle).
 Missing Xvfb, ImageMagick or sumo-gui is a failure, never a skip. Every process started here
 is stopped by its own pid.
 """
@@ -99,6 +102,41 @@ def screen_has_content(png):
     return im.ndim == 3 and float(im[..., :3].std()) > 0.01
 
 
+def view_checks(png):
+    """The view (issue 18 item 3): the legend shows every mode colour of
+    src/mode_colours.h (read from the header, not from our output) in the top-left corner,
+    and vehicles in those colours are on screen to the right of it (the view follows one:
+    the whole 35 km edge would show none)."""
+    import re
+    import numpy as np
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    im = np.round(plt.imread(png)[..., :3] * 255).astype(int)
+    head = open(os.path.join(SRC, "src", "mode_colours.h")).read()
+    body = re.search(r"cp_mode_rgb\[CP_COLOUR_COUNT\]\[3\]\s*=\s*\{(.*?)\};", head, re.S)
+    rows = [tuple(int(x) for x in m)
+            for m in re.findall(r"\{\s*(\d+),\s*(\d+),\s*(\d+)\s*\}", body.group(1))]
+    labels = re.findall(r'"([^"]*)"', head.split("cp_mode_label")[1])
+    h, w, _ = im.shape
+    # The legend's dots: 2 % of the view's width from its left, 6-26 % of its height from its
+    # top (sim_gui.c / the shim); the followed vehicle, and so the road, is at the view's
+    # centre, below them. The window is at 10,10 and 1240x760 (src/sim.c).
+    legend = im[int(0.10 * h): int(0.35 * h), 15:60]
+    right = im[:, w // 5:]
+    shown = 0
+    for rgb, label in zip(rows, labels):
+        if rgb == (0, 0, 0):
+            continue  # black: the root window around sumo-gui's is black too
+        n = int(np.all(legend == rgb, axis=2).sum())
+        shown += n >= 20
+        print("     legend %-12s %s: %d pixels" % (label, rgb, n))
+    check(shown == len([r for r in rows if r != (0, 0, 0)]),
+          "the legend shows every mode colour (%d of %d)" % (shown, len(rows) - 1))
+    veh = sum(int(np.all(right == rgb, axis=2).sum()) for rgb in rows if rgb != (0, 0, 0))
+    check(veh >= 200, "vehicles in mode colours are in view (%d pixels)" % veh)
+
+
 def with_display():
     xvfb, disp = start_xvfb()
     check(disp != ":", "Xvfb started (display %s)" % disp)
@@ -136,6 +174,10 @@ def with_display():
         check(os.path.isfile(summary), "the run wrote summary.json")
         check(os.path.isfile(os.path.join(out_dir, "config.ini")), "the run wrote config.ini")
         check(os.path.isfile(os.path.join(out_dir, "fcd.xml")), "the run wrote fcd.xml")
+        check(not os.path.exists(os.path.join(out_dir, "gui-settings.xml")),
+              "the view settings are not left in the run folder")
+        if good:
+            view_checks(kept)
         if os.path.isfile(summary):
             s = json.load(open(summary))
             check(s.get("status") == "complete", "summary status complete (%s)"

@@ -41,6 +41,19 @@ import numpy as np
 
 CTRL_NAMES = ["ACC", "CACC", "CACCu", "HUMAN", "LEAD"]  # src/modes.h cp_ctrl order
 CTRL_BY_NAME = {n: i for i, n in enumerate(CTRL_NAMES)}
+# One colour per mode, the same in sumo-gui (src/mode_colours.h cp_mode_rgb, same order:
+# the modes, then a human driving a CHV) and both viewers; tests/ttest_mode_colours.py
+# checks the two tables agree. Keys: mode names, THV / CHV for the HUMAN mode by type.
+MODE_RGB = {"ACC": (232, 113, 10), "CACC": (26, 115, 232), "CACCu": (24, 128, 56),
+            "THV": (176, 176, 176), "LEAD": (0, 0, 0), "CHV": (123, 94, 167)}
+MODE_LABEL = {"ACC": "ACC", "CACC": "CACC", "CACCu": "CACCu", "THV": "HUMAN (THV)",
+              "LEAD": "LEAD", "CHV": "HUMAN (CHV)"}
+UNKNOWN_RGB = (217, 48, 37)  # a row without a known mode (not a mode: viewers only)
+
+
+def mode_hex(key):
+    """'#rrggbb' of a MODE_RGB key, the unknown colour for any other key."""
+    return "#%02x%02x%02x" % MODE_RGB.get(key, UNKNOWN_RGB)
 DEFAULT_LENGTH_M = 5.0  # MODELS.md section 0: 5 m default vehicle length
 LANE_WIDTH_M = 3.66     # US-101 corridor lane width (corridor.net.xml)
 AUTOMATED_TYPES = ("AV", "CAV", "CAVu", "CAVu-LC")
@@ -386,6 +399,15 @@ class Fcd:
 
         self.length_m = np.full(nveh, DEFAULT_LENGTH_M)
         self._leader = None
+        # Until place() is called: lane positions and indices as in the file.
+        self.lane_pos_m = self.pos_m
+        self.lane_on_edge = self.lane
+        edges = [_lane_edge(n)[0] for n in self.lane_ids]
+        self.edge_ids = sorted(set(edges))
+        ecode = np.array([self.edge_ids.index(e) for e in edges], dtype=np.int64)
+        self.edge = ecode[self.lane_code] if len(ecode) else np.zeros(0, np.int64)
+        self.multi_edge = len(self.edge_ids) > 1
+        self.net = None
 
     def __len__(self):
         return len(self.vid)
@@ -447,6 +469,298 @@ class Fcd:
         rows = np.flatnonzero(self.vid == k)
         return rows[np.argsort(self.step[rows], kind="stable")]
 
+    def place(self, net=None, what="fcd.xml"):
+        """Puts every row on the road (see Network): pos_m becomes the distance along the
+        road, lane the track; the FCD's own values stay in lane_pos_m and lane_on_edge, the
+        edge (internal lanes merged into the edge they leave) in edge (index into
+        edge_ids). Without a network the FCD must use one edge and no internal lane (the
+        corridor): positions are then the lane positions, tracks the lane indices."""
+        self.lane_pos_m = self.pos_m
+        nl = len(self.lane_ids)
+        edge = [""] * nl
+        idx = np.full(nl, -1, dtype=np.int64)
+        track = np.full(nl, -1, dtype=np.int64)
+        off = np.zeros(nl)
+        scale = np.ones(nl)
+        if net is None:
+            used = sorted({_lane_edge(n)[0] for n in self.lane_ids if n})
+            internal = [e for e in used if e.startswith(":")]
+            used = [e for e in used if not e.startswith(":")]
+            if len(used) > 1 or internal:
+                raise FcdError("%s: the vehicles use %d edge%s (%s%s)%s: placing them along "
+                               "the road needs the network (.net.xml), which the run folder's "
+                               "config.ini does not lead to (give --net FILE.net.xml)"
+                               % (what, len(used), "s" if len(used) > 1 else "",
+                                  ", ".join(used[:4]), ", ..." if len(used) > 4 else "",
+                                  " and internal lanes" if internal else ""))
+            for j, n in enumerate(self.lane_ids):
+                edge[j] = _lane_edge(n)[0] if n else ""
+                idx[j] = track[j] = lane_index(n)
+        else:
+            for j, n in enumerate(self.lane_ids):
+                if not n:
+                    continue
+                try:
+                    edge[j], idx[j], track[j], off[j], scale[j] = net.place(n)
+                except KeyError:
+                    raise FcdError("%s: lane %s is not in the network %s (another network "
+                                   "than the run's?)" % (what, n, net.path))
+        names = sorted(set(e for e in edge if e),
+                       key=lambda e: (net.offset.get(e, 0.0) if net else 0.0, e))
+        code = {e: i for i, e in enumerate(names)}
+        ecode = np.array([code.get(e, -1) for e in edge], dtype=np.int64)
+        self.edge_ids = names
+        self.net = net
+        if len(self):
+            c = self.lane_code
+            self.edge = ecode[c]
+            self.lane_on_edge = idx[c]
+            self.lane = track[c]
+            self.pos_m = off[c] + scale[c] * self.lane_pos_m
+        else:
+            self.edge = self.lane_on_edge = np.zeros(0, np.int64)
+        self.multi_edge = len(names) > 1
+        self._leader = None
+
+    def lane_change_rows(self):
+        """Boolean per row: the vehicle is in another lane than at its previous row while on
+        the same edge (a lane change, as decided in the Network comment; an edge change
+        never is one)."""
+        order = np.lexsort((self.step, self.vid))
+        out = np.zeros(len(order), dtype=bool)
+        if len(order) > 1:
+            a, b = order[:-1], order[1:]
+            out[b] = ((self.vid[a] == self.vid[b]) & (self.edge[a] == self.edge[b])
+                      & (self.lane_on_edge[a] != self.lane_on_edge[b]))
+        return out
+
+    def edge_change_rows(self):
+        """Boolean per row: the vehicle is on another edge than at its previous row."""
+        order = np.lexsort((self.step, self.vid))
+        out = np.zeros(len(order), dtype=bool)
+        if len(order) > 1:
+            a, b = order[:-1], order[1:]
+            out[b] = (self.vid[a] == self.vid[b]) & (self.edge[a] != self.edge[b])
+        return out
+
+
+# ---------------------------------------------------------------------------------------
+# Road geometry (issue 18 item 3). FCD gives each vehicle's lane id and its position along
+# that lane, which starts again from 0 on every edge and internal lane. The viewers need one
+# coordinate along the road and one lateral "track" that do not jump at edge boundaries, so
+# they are taken from the network (.net.xml), not from x/y: x/y arc length would need a
+# common origin per road anyway, bends would shear it, and a sampled FCD (run.fcd_period)
+# would cut corners. The net gives exact lengths and the lane-to-lane connections.
+#
+# - Distance along the road: every normal edge gets an offset [m]; a vehicle on lane L of
+#   edge e at lane position p is at offset(e) + p. Offsets are the longest path from the
+#   network's sources (edge lengths plus the internal lanes between them), then a backward
+#   pass moves a branch that joins later (an on-ramp) forward so that it ends where it
+#   joins. On one route this is exactly the distance driven along the route; where routes
+#   share edges it is the same coordinate for all of them. An internal lane (":node_i_j")
+#   belongs to the edge it leaves (its id never names a figure): its position is mapped
+#   linearly onto the stretch between the end of that edge and the start of the next one,
+#   so the distance is continuous and never runs backwards across a junction.
+# - Track: the lateral slot of a lane, constant along straight-on connections: up_0 ->
+#   aux_1 gives up's lanes the track of aux's lane above. track = lane index + shift(edge),
+#   the shift taken from the most common toLane - fromLane between two edges, 0 for the
+#   rightmost lane of the network. On a one-edge corridor the track is the lane index.
+# - Lane change (decided here): a change of lane index while on the same edge (an internal
+#   lane counting as the edge it leaves). Following a connection into the next edge is an
+#   edge change, never a lane change, even where the lane index (or the track, at a lane
+#   drop) differs on the other side: SUMO did not change lanes there, the road did.
+# Edges in a cycle (a ring road) keep the offset of the first path that reached them; the
+# distance then jumps once per lap.
+
+def _lane_edge(lane_id):
+    """(edge id, lane index) of a lane id "<edge>_<index>"."""
+    e, _, i = lane_id.rpartition("_")
+    try:
+        return e, int(i)
+    except ValueError:
+        return lane_id, -1
+
+
+class Network:
+    """Offsets, tracks and internal-lane spans of a SUMO .net.xml; see the comment above."""
+
+    def __init__(self, path):
+        self.path = path
+        self.lane_len = {}      # lane id -> length [m]
+        self.edge_lanes = {}    # normal edge id -> number of lanes
+        self.edge_len = {}      # normal edge id -> length [m] (its longest lane)
+        internal = set()
+        conns = []              # (from edge, to edge, from lane, to lane, via)
+        order = []
+        try:
+            for _, el in ET.iterparse(path, events=("end",)):
+                if el.tag == "lane":
+                    self.lane_len[el.get("id")] = float(el.get("length"))
+                elif el.tag == "edge":
+                    eid = el.get("id")
+                    if el.get("function") == "internal" or eid.startswith(":"):
+                        internal.add(eid)
+                    elif el.get("function") in (None, "normal"):
+                        lanes = [ln for ln in el if ln.tag == "lane"]
+                        self.edge_lanes[eid] = len(lanes)
+                        self.edge_len[eid] = max((float(ln.get("length")) for ln in lanes),
+                                                 default=0.0)
+                        order.append(eid)
+                    el.clear()
+                elif el.tag == "connection":
+                    conns.append((el.get("from"), el.get("to"), int(el.get("fromLane")),
+                                  int(el.get("toLane")), el.get("via")))
+        except (ET.ParseError, TypeError, ValueError) as e:
+            raise FcdError("%s: not a SUMO network: %s" % (path, e))
+        if not self.edge_lanes:
+            raise FcdError("%s: not a SUMO network (no <edge> with lanes)" % path)
+        # Internal lanes: predecessor and successor lane of each (chains of internal lanes
+        # at junctions with internal stops are followed to the normal lanes at both ends).
+        pred, nxt_via, nxt_to = {}, {}, {}
+        for fe, te, fl, tl, via in conns:
+            a, b = "%s_%d" % (fe, fl), "%s_%d" % (te, tl)
+            if via:
+                pred[via] = a
+                nxt_to.setdefault(via, b)
+                if a.startswith(":"):
+                    nxt_via[a] = via
+            elif a.startswith(":"):
+                nxt_to.setdefault(a, b)
+        self.internal = {}      # internal lane id -> (from lane, to lane, before, total)
+        for lane in self.lane_len:
+            if not lane.startswith(":"):
+                continue
+            back, before, seen = lane, 0.0, 0
+            while back.startswith(":") and back in pred and seen < 32:
+                back = pred[back]
+                if back.startswith(":"):
+                    before += self.lane_len.get(back, 0.0)
+                seen += 1
+            fwd, total, seen = lane, before + self.lane_len[lane], 0
+            while fwd.startswith(":") and seen < 32 and (fwd in nxt_via or fwd in nxt_to):
+                fwd = nxt_via.get(fwd) or nxt_to[fwd]
+                if fwd.startswith(":"):
+                    total += self.lane_len.get(fwd, 0.0)
+                seen += 1
+            self.internal[lane] = (back, fwd, before, total)
+        # Edge graph between normal edges: length of the internal lanes between them, and
+        # the lane index differences of their connections.
+        link = {}               # (from edge, to edge) -> [internal length, {diff: count}]
+        for fe, te, fl, tl, via in conns:
+            if fe.startswith(":") or te not in self.edge_lanes or fe not in self.edge_lanes:
+                continue
+            ilen = self.internal[via][3] if via in self.internal else 0.0
+            lk = link.setdefault((fe, te), [0.0, {}])
+            lk[0] = max(lk[0], ilen)
+            lk[1][tl - fl] = lk[1].get(tl - fl, 0) + 1
+        self.link = link
+        succs = {e: [] for e in order}
+        preds = {e: [] for e in order}
+        for (a, b) in link:
+            succs[a].append(b)
+            preds[b].append(a)
+        topo = self._topo(order, preds, succs)
+        off = {}
+        for e in topo:
+            off[e] = max((off[p] + self.edge_len[p] + link[(p, e)][0]
+                          for p in preds[e] if p in off), default=0.0)
+        for e in reversed(topo):
+            if succs[e]:
+                back = min(off[s] - link[(e, s)][0] - self.edge_len[e] for s in succs[e])
+                if back > off[e]:
+                    off[e] = back
+        lo = min(off.values())
+        self.offset = {e: v - lo for e, v in off.items()}
+        # Tracks: from the edge with the most lanes, across links in both directions.
+        shift = {}
+        for start in sorted(order, key=lambda e: -self.edge_lanes[e]):
+            if start in shift:
+                continue
+            shift[start] = 0
+            todo = [start]
+            while todo:
+                e = todo.pop()
+                for s in succs[e]:
+                    if s not in shift:
+                        shift[s] = shift[e] - self._mode(link[(e, s)][1])
+                        todo.append(s)
+                for p in preds[e]:
+                    if p not in shift:
+                        shift[p] = shift[e] + self._mode(link[(p, e)][1])
+                        todo.append(p)
+        lo = min(shift.values())
+        self.shift = {e: v - lo for e, v in shift.items()}
+
+    @staticmethod
+    def _mode(counts):
+        return max(sorted(counts), key=lambda d: counts[d])
+
+    @staticmethod
+    def _topo(order, preds, succs):
+        """Edges in topological order (Kahn); edges left in cycles follow in file order."""
+        deg = {e: len(preds[e]) for e in order}
+        ready = [e for e in order if deg[e] == 0]
+        out, done = [], set()
+        while True:
+            while ready:
+                e = ready.pop(0)
+                if e in done:
+                    continue
+                out.append(e)
+                done.add(e)
+                for s in succs[e]:
+                    deg[s] -= 1
+                    if deg[s] == 0:
+                        ready.append(s)
+            rest = [e for e in order if e not in done]
+            if not rest:
+                return out
+            ready = [rest[0]]
+
+    def place(self, lane_id):
+        """Returns (edge, lane index, track, offset [m], scale) of a lane: a vehicle at lane
+        position p is at offset + scale p along the road. KeyError when unknown."""
+        if lane_id in self.internal:
+            back, fwd, before, total = self.internal[lane_id]
+            fe, fl = _lane_edge(back)
+            te, _ = _lane_edge(fwd)
+            if fe not in self.edge_lanes:
+                raise KeyError(lane_id)
+            start = self.offset[fe] + self.lane_len.get(back, self.edge_len[fe])
+            end = self.offset[te] if te in self.offset else start + total
+            scale = (end - start) / total if total > 0 and end > start else 1.0
+            return fe, fl, self.shift[fe] + fl, start + before * scale, scale
+        e, i = _lane_edge(lane_id)
+        if e not in self.edge_lanes or lane_id not in self.lane_len:
+            raise KeyError(lane_id)
+        return e, i, self.shift[e] + i, self.offset[e], 1.0
+
+
+def net_file(config_path):
+    """The .net.xml of a run: [scenario] sumo_cfg's net-file (or a -n / --net-file in
+    scenario.sumo_args); None when the config does not name one."""
+    if not config_path:
+        return None
+    cp = configparser.ConfigParser(inline_comment_prefixes=(";",))
+    try:
+        cp.read(config_path, encoding="utf-8-sig")
+        sumo_cfg = cp.get("scenario", "sumo_cfg")
+        args = cp.get("scenario", "sumo_args", fallback="none").split()
+    except (OSError, configparser.Error, UnicodeDecodeError):
+        return None
+    for i, a in enumerate(args[:-1]):
+        if a in ("-n", "--net-file"):
+            return args[i + 1]
+    try:
+        root = ET.parse(sumo_cfg).getroot()
+    except (OSError, ET.ParseError):
+        return None
+    for el in root.iter("net-file"):
+        v = el.get("value", "").strip()
+        if v:
+            return v if os.path.isabs(v) else os.path.join(os.path.dirname(sumo_cfg), v)
+    return None
+
 
 def run_files(run_dir):
     """Returns (fcd path, config path or None) of a run folder; raises if it has neither
@@ -485,10 +799,20 @@ def type_lengths(config_path):
         return {}
 
 
-def load_run(run_dir, force_general=False):
-    """Reads a run folder's FCD (fcd.xml or fcd.xml.gz) with lengths from its scenario; fills missing modes."""
+def load_run(run_dir, force_general=False, net_path=None):
+    """Reads a run folder's FCD (fcd.xml or fcd.xml.gz) with lengths from its scenario, puts
+    the rows on the road (the network from net_path, else the one the run's config.ini
+    names; none needed for a one-edge FCD) and fills missing modes."""
     fcd_path, cfg = run_files(run_dir)
     f = Fcd(fcd_path, force_general)
     f.set_lengths(type_lengths(cfg))
+    path = net_path or net_file(cfg)
+    if net_path is None and path is not None and not os.path.isfile(path) \
+            and not f.multi_edge and not any(n.startswith(":") for n in f.lane_ids):
+        path = None  # a one-edge FCD does not need the network (e.g. a copied run folder)
+    if path is not None and not os.path.isfile(path):
+        raise FcdError("%s: no network %s (named by %s)" % (fcd_path, path,
+                                                            "--net" if net_path else cfg))
+    f.place(Network(path) if path else None, fcd_path)
     f.fill_ctrl()
     return f
