@@ -23,9 +23,11 @@ Checks:
      down, aux 0..5.
   5. replay embeds distances (decoded from the page) that never decrease per vehicle and reach
      beyond the first edge, and draws the edges with their tracks.
-  6. A one-edge corridor run (configs/default.ini, 10 s) is unchanged: positions are SUMO's
+  6. The worked example (configs/example_merge.ini, 60 s): vType lengths from the user's
+     route file, CHVs (of the user's vType "car") known from vehicles.csv, tracks.
+  7. A one-edge corridor run (configs/default.ini, 10 s) is unchanged: positions are SUMO's
      lane positions, lanes its lane indices (its figures: ttest_plot_fcd).
-  7. Bad input: the multi-edge FCD in a folder without config.ini exits 1 with one line that
+  8. Bad input: the multi-edge FCD in a folder without config.ini exits 1 with one line that
      asks for the network; --net with another network (the corridor's) exits 1 naming the
      missing lane; neither leaves a figure behind.
 """
@@ -212,7 +214,7 @@ def lane_drop():
               "replay: vehicles reach beyond the first edge")
         check([(e["id"], e["lo"], e["hi"]) for e in data["edges"]]
               == [("ab", 0, 2), ("bc", 0, 1)], "replay draws ab in tracks 0-2, bc in 0-1")
-    # 7. bad input: no config.ini, or another network
+    # 8. bad input: no config.ini, or another network
     bare = os.path.join(WORK, "bare")
     os.makedirs(bare)
     shutil.copy(os.path.join(out, "fcd.xml"), bare)
@@ -255,6 +257,37 @@ def site():
           == ["ts_lane%d.png" % k for k in range(6)], "site: ts_lane0..5.png (%s)" % figs)
 
 
+def example():
+    """The worked example (configs/example_merge.ini), 60 s: the user's vTypes live in the
+    route file and a CHV keeps the user's vType ("car"), so lengths come from the route file
+    and the CHV shade from vehicles.csv; up_0 ends, so track 0 is up only."""
+    out = os.path.join(WORK, "example")
+    r = run([CLI, "run", os.path.join(SRC, "configs", "example_merge.ini"), "--set",
+             "run.duration_s=60", "--out", out])
+    check(r.returncode == 0, "cavplatoon runs the worked example: %s" % r.stderr[-500:])
+    if r.returncode != 0:
+        return
+    f = cp_fcd.load_run(out)
+    lengths = dict(zip(f.types, f.length_m.tolist()))
+    want = {vt.get("id"): float(vt.get("length")) for vt in ET.parse(os.path.join(
+        SRC, "sumo_scenarios", "example_merge", "demand.rou.xml")).getroot().iter("vType")
+        if vt.get("length")}
+    check(all(lengths.get(t) == want[t] for t in want if t in lengths) and "truck" in lengths,
+          "lengths of the user's vTypes from the route file: %s" % lengths)
+    import csv
+    kinds = {row["id"]: row["kind"] for row in csv.DictReader(open(os.path.join(
+        out, "vehicles.csv")))}
+    chv = sorted(i for i, k in kinds.items() if k == "chv")
+    check(len(chv) > 0 and sorted(f.ids[k] for k in np.flatnonzero(f.is_chv)) == chv,
+          "the %d CHVs of vehicles.csv are drawn as CHVs" % len(chv))
+    check(int((f.ctrl_id < 0).sum()) == 0, "every row has a mode (humans of the user's vTypes "
+          "back-filled from vehicles.csv)")
+    on = sorted(set((f.edge_ids[e], int(t - i)) for e, i, t in
+                    zip(f.edge.tolist(), f.lane_on_edge.tolist(), f.lane.tolist())))
+    check(on == [("down", 1), ("mid", 1), ("up", 0)], "example tracks: up from 0, mid and "
+          "down from 1 (up_1 -> mid_0): %s" % on)
+
+
 def corridor():
     out = os.path.join(WORK, "corridor")
     r = run([CLI, "run", os.path.join(SRC, "configs", "default.ini"), "--set",
@@ -279,6 +312,7 @@ def main():
     os.makedirs(WORK)
     lane_drop()
     site()
+    example()
     corridor()
     print("%d failure(s)" % len(failures))
     return 1 if failures else 0

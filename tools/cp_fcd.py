@@ -374,6 +374,10 @@ class Fcd:
         tnames = [s.decode().split("@", 1)[0] for s in types]
         self.types = [tnames[tinv[first[k]]] for k in range(nveh)]
         self.row_type = np.array(tnames, dtype=object)[tinv]
+        # What the run made of each vehicle (vehicles.csv kind: thv, chv, automated, ...;
+        # "" unknown): with [vtypes] a CHV keeps the user's vType, so its type does not say.
+        self.kind = [""] * nveh
+        self.is_chv = np.array([t == "CHV" for t in self.types], dtype=bool)
 
         # Lane index: the number after the last '_' of the lane id (main_3 -> 3).
         lane_idx = np.array([lane_index(s) for s in self.lane_ids], dtype=np.int64)
@@ -412,6 +416,12 @@ class Fcd:
     def __len__(self):
         return len(self.vid)
 
+    def set_kinds(self, kinds):
+        """Sets each vehicle's kind from a {vehicle id: kind} map (vehicles.csv)."""
+        self.kind = [kinds.get(i, "") for i in self.ids]
+        self.is_chv = np.array([t == "CHV" or k == "chv" for t, k in zip(self.types, self.kind)],
+                               dtype=bool)
+
     def set_lengths(self, lengths_by_type):
         """Sets per-vehicle lengths [m] from a {type: length_m} map (default 5 m)."""
         self.length_m = np.array([lengths_by_type.get(t, DEFAULT_LENGTH_M)
@@ -438,6 +448,9 @@ class Fcd:
             typ = self.row_type[order]
             c[still & (typ == "LEAD")] = CTRL_BY_NAME["LEAD"]
             c[still & ((typ == "THV") | (typ == "CHV"))] = CTRL_BY_NAME["HUMAN"]
+            human = np.array([k in ("thv", "chv") for k in self.kind], dtype=bool)
+            if len(human):
+                c[still & human[v]] = CTRL_BY_NAME["HUMAN"]
         out = np.empty_like(c)
         out[order] = c
         self.ctrl_id = out
@@ -773,9 +786,20 @@ def run_files(run_dir):
     return fcd, (cfg if os.path.isfile(cfg) else None)
 
 
+def vehicle_kinds(run_dir):
+    """{vehicle id: kind} from the run's vehicles.csv ({} when absent or unreadable)."""
+    import csv
+    try:
+        with open(os.path.join(run_dir, "vehicles.csv"), newline="", encoding="utf-8") as f:
+            return {r["id"]: r["kind"] for r in csv.DictReader(f) if "id" in r and "kind" in r}
+    except (OSError, csv.Error, KeyError, UnicodeDecodeError):
+        return {}
+
+
 def type_lengths(config_path):
-    """Reads {vType id: length_m} from the SUMO additional files named by the run's
-    config.ini ([scenario] sumo_cfg); returns {} when anything is missing."""
+    """Reads {vType id: length_m} from the SUMO additional and route files named by the
+    run's config.ini ([scenario] sumo_cfg: a user's vTypes are often in the route file);
+    returns {} when anything is missing."""
     if not config_path:
         return {}
     try:
@@ -785,15 +809,17 @@ def type_lengths(config_path):
         base = os.path.dirname(sumo_cfg)
         root = ET.parse(sumo_cfg).getroot()
         lengths = {}
-        for el in root.iter("additional-files"):
+        for el in list(root.iter("additional-files")) + list(root.iter("route-files")):
             for f in el.get("value", "").split(","):
                 f = f.strip()
                 if not f:
                     continue
                 path = f if os.path.isabs(f) else os.path.join(base, f)
-                for vt in ET.parse(path).getroot().iter("vType"):
-                    if vt.get("length"):
+                for _, vt in ET.iterparse(path, events=("end",)):
+                    if vt.tag == "vType" and vt.get("length"):
                         lengths[vt.get("id")] = float(vt.get("length"))
+                    if vt.tag in ("vehicle", "flow", "trip"):
+                        vt.clear()
         return lengths
     except (OSError, configparser.Error, ET.ParseError, ValueError):
         return {}
@@ -806,6 +832,7 @@ def load_run(run_dir, force_general=False, net_path=None):
     fcd_path, cfg = run_files(run_dir)
     f = Fcd(fcd_path, force_general)
     f.set_lengths(type_lengths(cfg))
+    f.set_kinds(vehicle_kinds(run_dir))
     path = net_path or net_file(cfg)
     if net_path is None and path is not None and not os.path.isfile(path) \
             and not f.multi_edge and not any(n.startswith(":") for n in f.lane_ids):
