@@ -18,6 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cp_csv.h"
 #include "sim_int.h"
 
 /* A vehicle's SUMO id, for svis_events.csv (cp_svis_id_fn). */
@@ -264,8 +265,10 @@ int sim_cav_tick(sim *s, veh *v, double t_s) {
     s->auto_time += dt;
     if (s->opts->trace != NULL) {
         /* labelled with the FCD time at which SUMO shows this speed (see sim.c tick()) */
-        fprintf(s->opts->trace, "%.3f,%s,%s,%.9g,%.9g,%.9g\n", t_s, v->id,
-                cp_ctrl_names[out.mode], u_sat, v->pt.a_mps2, v->pt.v_mps);
+        fprintf(s->opts->trace, "%.3f,", t_s);
+        cp_csv_field(s->opts->trace, v->id); /* quoted if a user's id holds a comma */
+        fprintf(s->opts->trace, ",%s,%.9g,%.9g,%.9g\n", cp_ctrl_names[out.mode], u_sat,
+                v->pt.a_mps2, v->pt.v_mps);
     }
     v->send = 1; /* sent with the others after the module loop (sim.c) */
     return CP_OK;
