@@ -102,6 +102,28 @@ int sim_vtypes_entry(sim *s, veh *v, const char *type, double u, double t_s, cp_
     v->func = e.func;
     v->own_type = e.own_type;
     v->ramp = e.ramp;
+    if (!v->own_type) {
+        /* One of our vType names: its rules switch to the project's types (the role's, and
+        ** CHV_EXACT for a CHV under model = sumo). A route file may define a vType of that
+        ** name without loading ours: then the vehicle keeps its vType, as a user's would. */
+        const char *need = v->kind == CP_KIND_AUTO ? cp_functionality_names[v->func]
+                           : v->kind == CP_KIND_CHV ? (v->ramp ? "CHV_RAMP" : "CHV")
+                                                    : NULL;
+        const char *exact = v->kind == CP_KIND_CHV && !v->ramp &&
+                                    c->human.model == CP_HUMAN_MODEL_SUMO
+                                ? "CHV_EXACT"
+                                : NULL;
+        for (int k = 0; k < 2 && !v->own_type; k++) {
+            const char *t = k == 0 ? need : exact;
+            int exists = 1;
+            int rc = t != NULL ? sv_type_exists(s->sumo, t, &exists) : CP_OK;
+            if (rc != CP_OK) {
+                return cp_diag_set(d, rc, NULL, 0, "SUMO: vehicle types: %s",
+                                   sv_errmsg(s->sumo));
+            }
+            v->own_type = !exists;
+        }
+    }
     return CP_OK;
 }
 

@@ -10,7 +10,9 @@
 #   unmapped vType, or of SUMO's DEFAULT_VEHTYPE (no type), stops the run with exit 2 when it
 #   enters, naming it and its vType; nothing is left at --out; a vTypeDistribution's
 #   members are mapped, its own id needs no entry;
-# - a route vehicle of type="CAVu" (our type name, defined by the user) is driven as CAVu;
+# - a route vehicle of type="CAVu" (our type name, defined by the user) is driven as CAVu,
+#   one of type="CHV" is a CHV that keeps the user's vType (the project's CHV_EXACT, which
+#   the CHV rule switches to, is not loaded);
 # - with [human] model = paper the user's trucks still merge (SUMO's lane changing kept);
 #   cav.controller = sumo-cacc without the project's SUMO_CACC vType is exit 2.
 set -euo pipefail
@@ -150,8 +152,10 @@ XML
 cat >"$work/notype.rou.xml" <<'XML'
 <routes>
     <vType id="CAVu" length="5"/>
+    <vType id="CHV" length="5"/>
     <route id="main" edges="up mid down"/>
-    <vehicle id="ours" type="CAVu" route="main" depart="0" departLane="best"/>
+    <vehicle id="ours" type="CAVu" route="main" depart="0" departLane="1"/>
+    <vehicle id="chv" type="CHV" route="main" depart="2" departLane="1"/>
     <vehicle id="plain" route="main" depart="3" departLane="best"/>
 </routes>
 XML
@@ -197,7 +201,8 @@ for _, el in ET.iterparse(run + "/fcd.xml"):
     if el.tag == "vehicle" and el.get("ctrl") is not None:
         modes.setdefault(el.get("id"), set()).add(el.get("ctrl"))
 assert modes["ours"] <= {"ACC", "CACC", "CACCu"}, modes
-assert modes["plain"] == {"HUMAN"}, modes
-assert s["vehicles_by_role"]["CAVu"] == 1 and s["vehicles_by_role"]["THV"] == 1, s
+assert modes["plain"] == {"HUMAN"} and modes["chv"] == {"HUMAN"}, modes
+r = s["vehicles_by_role"]
+assert r["CAVu"] == 1 and r["THV"] == 1 and r["CHV"] == 1, r
 print("type=\"CAVu\" in the user's routes: automated", sorted(modes["ours"]))
 PY
