@@ -24,9 +24,10 @@ static const command commands[] = {
     {"run", cp_cmd_run,
      "run CONFIG [--set section.key=value]... [--out DIR] [--trace] [--gui]",
      "Runs one simulation of CONFIG (an INI file, docs/CONFIG.md) with SUMO and writes its\n"
-     "outputs into DIR (docs/OUTPUTS.md): fcd.xml, config.ini, summary.json, vehicles.csv,\n"
-     "svis_events.csv, lc_blocked.csv, sumo.log. DIR appears only when the run completed\n"
-     "(an interrupted one is kept, marked so); a failed run leaves nothing. On a terminal a\n"
+     "outputs into DIR (docs/OUTPUTS.md): fcd.xml (fcd.xml.gz with run.fcd_format = gz,\n"
+     "docs/FCD.md), config.ini, summary.json, vehicles.csv, svis_events.csv, lc_blocked.csv,\n"
+     "sumo.log. DIR appears only when the run completed (an interrupted one is kept,\n"
+     "marked so); a failed run leaves nothing. On a terminal a\n"
      "progress line shows the simulated time, the rate and the time left.\n"
      "\n"
      "  CONFIG                    the configuration file\n"
