@@ -22,7 +22,8 @@ Checks:
   4. Tracks on B: the on-ramp and off-ramp in track 0, the mainline's lanes 1..5 on up and
      down, aux 0..5.
   5. replay embeds distances (decoded from the page) that never decrease per vehicle and reach
-     beyond the first edge, and draws the edges with their tracks.
+     beyond the first edge, and draws the edges with their tracks; the page runs in headless
+     chromium (tests/browser/replay_shot.js) without error and draws vehicles.
   6. The worked example (configs/example_merge.ini, 60 s): vType lengths from the user's
      route file, CHVs (of the user's vType "car") known from vehicles.csv, tracks.
   7. A one-edge corridor run (configs/default.ini, 10 s) is unchanged: positions are SUMO's
@@ -151,6 +152,35 @@ def replay_data(run_dir):
     return json.loads(m.group(1).replace("<\\/", "</"))
 
 
+def browser_check(page):
+    """Opens a multi-edge page in headless chromium (tests/browser/replay_shot.js, which
+    fails on any page error or unknown id) at t = 30 s following v01: the edge-drawing code
+    runs only on such pages. npm ci of tests/browser into its own folder of the build (not
+    ttest_replay's: ctest runs tests in parallel)."""
+    deps = os.path.join(BUILD, "browser-deps-multiedge")
+    os.makedirs(deps, exist_ok=True)
+    lock = os.path.join(SRC, "tests", "browser", "package-lock.json")
+    if not (os.path.isfile(os.path.join(deps, "package-lock.json"))
+            and open(lock).read() == open(os.path.join(deps, "package-lock.json")).read()
+            and os.path.isdir(os.path.join(deps, "node_modules", "playwright-core"))):
+        for name in ("package.json", "package-lock.json"):
+            shutil.copy(os.path.join(SRC, "tests", "browser", name), deps)
+        r = subprocess.run(["npm", "ci", "--ignore-scripts", "--no-audit", "--no-fund"],
+                           cwd=deps, capture_output=True, text=True, timeout=300,
+                           env=dict(os.environ, PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD="1"))
+        check(r.returncode == 0, "npm ci installs playwright-core: %s" % r.stderr[-300:])
+    shot = os.path.join(WORK, "lanedrop_replay.png")
+    r = subprocess.run(["node", os.path.join(SRC, "tests", "browser", "replay_shot.js"), page,
+                        shot, os.path.join(WORK, "profile"), "30", "v01", "v02", "400"],
+                       capture_output=True, text=True, timeout=120,
+                       env=dict(os.environ, NODE_PATH=os.path.join(deps, "node_modules")))
+    check(r.returncode == 0, "the page runs in chromium without error: %s" % r.stderr[-500:])
+    if r.returncode == 0:
+        drawn = json.loads(r.stdout.strip().splitlines()[-1])
+        check(len(drawn) > 0 and os.path.getsize(shot) > 10000,
+              "chromium drew %d vehicles at t = 30 s (%s)" % (len(drawn), shot))
+
+
 def lane_drop():
     cfg = build_lane_drop()
     out = os.path.join(WORK, "lanedrop", "run")
@@ -214,6 +244,7 @@ def lane_drop():
               "replay: vehicles reach beyond the first edge")
         check([(e["id"], e["lo"], e["hi"]) for e in data["edges"]]
               == [("ab", 0, 2), ("bc", 0, 1)], "replay draws ab in tracks 0-2, bc in 0-1")
+        browser_check(os.path.join(out, "replay.html"))
     # 8. bad input: no config.ini, or another network
     bare = os.path.join(WORK, "bare")
     os.makedirs(bare)
@@ -228,8 +259,10 @@ def lane_drop():
     check(r.returncode == 1 and len(lines) == 1 and "not in the network" in r.stderr
           and not figs, "another network: exit 1, one line naming the lane (%d: %s)"
           % (r.returncode, r.stderr.strip()))
-    r, figs = plots(bare, ["--net", os.path.join(WORK, "lanedrop", "n.net.xml")])
-    check(r.returncode == 0 and "ts_lane2.png" in figs, "--net with the right network works")
+    r = run([PY, os.path.join(SRC, "tools", "replay"), bare, "--net",
+             os.path.join(WORK, "lanedrop", "n.net.xml")])
+    check(r.returncode == 0 and os.path.isfile(os.path.join(bare, "replay.html")),
+          "--net with the right network works (replay)")
 
 
 def site():
@@ -306,6 +339,9 @@ def corridor():
 def main():
     check(os.path.isfile(CLI), "the CLI is built: %s" % CLI)
     check(shutil.which("netconvert") is not None, "netconvert is installed")
+    for tool in ("node", "npm"):
+        check(shutil.which(tool) is not None, "%s is installed" % tool)
+    check(os.path.isfile("/usr/bin/chromium"), "Debian chromium is installed")
     if failures:
         return 1
     shutil.rmtree(WORK, ignore_errors=True)
