@@ -5,8 +5,10 @@
 #include <stdio.h>
 
 /* Writes s as one CSV field: as is, or in double quotes (inner quotes doubled) when it
-** holds a comma, a quote or a line break (a SUMO vehicle id of a user's route file may
-** hold a comma). NULL writes an empty field. Returns 0, or -1 when the write failed. */
+** holds a comma, a quote or a line break (a guard: a vehicle id of a user's route file could
+** hold one where SUMO's rules change; SUMO 1.15 refuses such ids itself: "Invalid flow id
+** 'au,to'. Contains invalid characters"), so a row never shifts. NULL writes an empty field.
+** Returns 0, or -1 when the write failed. */
 int cp_csv_field(FILE *f, const char *s);
 
 #endif
