@@ -48,21 +48,24 @@ py "$work/rm/summary.json" '
 assert s["status"] == "complete" and s["removed_vehicles"] == [{"t_s": 20.0, "id": "v000"}], s
 print("removal:", s["removed_vehicles"])'
 
-# refused insertion: a stopped vehicle occupies the departure place of a second one (Krauss
-# types: SUMO 1.15's EIDM aborts on a stop under ballistic integration)
+# refused insertion: a stopped vehicle occupies the departure place of a second one. Both
+# are of the user's own Krauss vType (SUMO 1.15's EIDM aborts on a stop under ballistic
+# integration) mapped to THV, so SUMO drives them and keeps the stop (a vehicle of one of
+# our automated type names, e.g. type="AV", is driven by our controller since [vtypes]).
 cat >"$work/block.rou.xml" <<'XML'
 <routes>
+    <vType id="krauss" carFollowModel="Krauss"/>
     <route id="corridor" edges="main"/>
-    <vehicle id="blocker" type="AV" route="corridor" depart="0" departLane="0" departPos="100">
+    <vehicle id="blocker" type="krauss" route="corridor" depart="0" departLane="0" departPos="100">
         <stop lane="main_0" endPos="105" duration="1000"/>
     </vehicle>
-    <vehicle id="late" type="AV" route="corridor" depart="1" departLane="0" departPos="100"/>
+    <vehicle id="late" type="krauss" route="corridor" depart="1" departLane="0" departPos="100"/>
 </routes>
 XML
 "$CAVPLATOON" run "$CP_SOURCE_DIR/configs/default.ini" --out "$work/ins" --set run.fcd=false \
     --set run.duration_s=30 --set traffic.source=routes --set traffic.cav_share=0 \
     --set traffic.chv_share=0 --set "scenario.sumo_args=--route-files $work/block.rou.xml" \
-    >/dev/null
+    --set vtypes.krauss=THV >/dev/null
 py "$work/ins/summary.json" '
 assert s["status"] == "complete" and s["insertion_refused"] == 1 and s["vehicles"] == 1, s
 print("refused insertion: insertion_refused =", s["insertion_refused"])'
