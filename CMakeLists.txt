@@ -35,9 +35,10 @@ pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
 pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 find_package(ZLIB REQUIRED) # the .gz NGSIM speed field (src/field.c)
 
-# Pure C models: every src/*.c except the files that use the shim or hold main().
+# Pure C models and the controller of the public API (cavplatoon.h, src/ctl.c): every
+# src/*.c except the SUMO loop (sim.c, sim_gui.c: the only users of the shim) and the CLI.
 file(GLOB CP_CORE_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
-list(FILTER CP_CORE_SRC EXCLUDE REGEX "/(main|sim|sim_[a-z_]+|cli_[a-z_]+)\\.c$")
+list(FILTER CP_CORE_SRC EXCLUDE REGEX "/(main|sim|sim_gui|cli_[a-z_]+)\\.c$")
 add_library(cp_core STATIC ${CP_CORE_SRC})
 target_include_directories(cp_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(cp_core PUBLIC PkgConfig::INIH PkgConfig::JANSSON PkgConfig::GSL ZLIB::ZLIB
@@ -58,7 +59,7 @@ endforeach()
 target_compile_definitions(sv_shim_traci PRIVATE SV_USE_LIBTRACI=1)
 
 file(GLOB CP_SIM_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/sim.c
-     ${CMAKE_SOURCE_DIR}/src/sim_*.c ${CMAKE_SOURCE_DIR}/src/cli_*.c
+     ${CMAKE_SOURCE_DIR}/src/sim_gui.c ${CMAKE_SOURCE_DIR}/src/cli_*.c
      ${CMAKE_SOURCE_DIR}/src/main.c)
 # cavplatoon is a small launcher (libc only) that execs cavplatoon-libsumo, the CLI: it
 # blocks SIGINT/SIGTERM for `run` while the loader maps libsumo (src/launcher/launch.c).

@@ -86,17 +86,18 @@ typedef enum cp_status {
 
 typedef struct cp_controller cp_controller;
 
-/* Roles of vehicles. CP_ROLE_DEFAULT lets the controller decide as `run` does (with
-** traffic.source = routes: the configured shares, drawn at entry, and the vType). */
+/* Roles of vehicles (the values of cavplatoon's [vtypes] and its reports' "by_role"). */
 typedef enum cp_role {
-    CP_ROLE_DEFAULT = 0,
-    CP_ROLE_LEAD = 1,    /* a lane leader driven along its speed profile */
-    CP_ROLE_THV = 2,     /* traditional human-driven vehicle */
-    CP_ROLE_CHV = 3,     /* connected human-driven vehicle */
-    CP_ROLE_AV = 4,      /* automated, ACC only */
-    CP_ROLE_CAV = 5,     /* automated, CACC with its predecessor */
-    CP_ROLE_CAVU = 6,    /* automated, CACCu with its two predecessors */
-    CP_ROLE_CAVU_LC = 7  /* CAVu that also changes lanes to join connected leaders */
+    CP_ROLE_DEFAULT = -1, /* as `run` decides: with traffic.source = routes the [vtypes]
+                          ** mapping, our own vTypes' rules, or drawn with the shares */
+    CP_ROLE_THV = 0,      /* traditional human-driven vehicle */
+    CP_ROLE_CHV = 1,      /* connected human-driven vehicle */
+    CP_ROLE_AV = 2,       /* automated, ACC only */
+    CP_ROLE_CAV = 3,      /* automated, CACC with its predecessor */
+    CP_ROLE_CAVU = 4,     /* automated, CACCu with its two predecessors */
+    CP_ROLE_CAVU_LC = 5,  /* CAVu that also changes lanes to join connected leaders */
+    CP_ROLE_DRAW = 6,     /* drawn with the traffic shares at entry */
+    CP_ROLE_LEAD = 7      /* a lane leader driven along its speed profile */
 } cp_role;
 
 /* Control modes (FCD parameter "ctrl"). */
@@ -119,6 +120,7 @@ typedef enum cp_svis_verdict {
 
 /* A vehicle the configuration inserts before the first step. */
 typedef struct cp_vehicle_init {
+    int handle;            /* the controller's index of the vehicle */
     char id[CP_ID_MAX];
     char type[CP_ID_MAX];  /* vType to insert it with */
     char route[CP_ID_MAX]; /* route id */
@@ -144,13 +146,16 @@ typedef struct cp_vehicle_state {
     double gap_m;           /* bumper-to-bumper gap [m]; ignored without a leader */
 } cp_vehicle_state;
 
-/* A vehicle that entered the network in the last step. */
+/* A vehicle that entered the network in the last step. Set role to CP_ROLE_DEFAULT unless
+** the client decides it (0 is CP_ROLE_THV). */
 typedef struct cp_departure {
     const char *id;
-    const char *type; /* its vType as the simulation reports it */
-    double length_m;  /* a measured length to give it (route-file parameter
-                      ** ngsim_length_m in our scenarios), 0 = keep its vType's */
-    int role;         /* cp_role; CP_ROLE_DEFAULT = as `run` decides */
+    const char *type;      /* its vType as the simulation reports it */
+    double length_m;       /* a measured length to give it (route-file parameter
+                           ** ngsim_length_m in our scenarios), 0 = keep its vType's */
+    int role;              /* cp_role; CP_ROLE_DEFAULT = as `run` decides */
+    double type_tau_s;     /* its vType's tau and minGap as SUMO has them: the spacing */
+    double type_min_gap_m; /* policy of a user's vType's humans (read only for those) */
 } cp_departure;
 
 typedef struct cp_collision_info {
@@ -170,6 +175,9 @@ enum cp_command_flags {
     CP_CMD_LENGTH = 1 << 2,         /* set its own length to length_m */
     CP_CMD_TAKE_CONTROL = 1 << 3,   /* speed mode 0, lane-change mode 512 */
     CP_CMD_FREEZE_LANES = 1 << 4,   /* lane-change mode 0: no lane change of its own */
+    CP_CMD_OWN_LANE_CHANGES = 1 << 10, /* lane-change mode 1621 (SUMO's default: its vType's
+                                    ** own lane changing), applied right after
+                                    ** CP_CMD_TAKE_CONTROL */
     CP_CMD_TAU = 1 << 5,            /* set its desired time headway (SUMO's tau) to tau_s */
     CP_CMD_MODE = 1 << 6,           /* mode changed: FCD params ctrl = mode_name,
                                     ** ctrl_id = mode, colour rgba */
@@ -235,8 +243,8 @@ int cp_controller_sumo_seed(cp_controller *c, unsigned long long *seed);
 /* ---- the fleet ---- */
 
 /* The vehicles the configuration inserts (empty with traffic.source = routes), in the
-** order `run` inserts them; *n is how many there are (CP_ERANGE when *n > cap, the first
-** cap filled). Vehicle handles are the indices in this list. */
+** order `run` inserts them (lane by lane, front to back); *n is how many there are
+** (CP_ERANGE when *n > cap, the first cap filled). */
 int cp_controller_fleet(cp_controller *c, cp_vehicle_init *buf, size_t cap, size_t *n);
 
 /* Checks that the route's first edge (`edge`, with n_lanes lanes of lane_length_m[i])
@@ -244,6 +252,12 @@ int cp_controller_fleet(cp_controller *c, cp_vehicle_init *buf, size_t cap, size
 ** the reason otherwise. */
 int cp_controller_check_network(cp_controller *c, const char *edge, int n_lanes,
                                 const double *lane_length_m);
+
+/* With traffic.source = routes, before the first step: the n vTypes the scenario defines
+** (libsumo VehicleType.getIDList). Every [vtypes] id must be one of them (CP_EINVAL at its
+** configuration line); with cav.controller = sumo-cacc SUMO_CACC must be. A vehicle of an
+** unmapped vType fails at its departure. */
+int cp_controller_check_vtypes(cp_controller *c, const char (*types)[CP_ID_MAX], size_t n);
 
 /* ---- one step ---- */
 
@@ -256,8 +270,9 @@ int cp_controller_step(cp_controller *c, double t_s, const cp_vehicle_state *wor
                        cp_command *cmds, size_t cap, size_t *n_cmds);
 
 /* A vehicle entered the network in the last step (t_s: the time after that step). Gives
-** back up to cap commands that configure it (apply them in order, before the next
-** cp_controller_step), *n_cmds of them (at most 2; CP_ERANGE when cap is smaller), and its
+** back the commands that configure it (apply them in order, before the next
+** cp_controller_step), *n_cmds of them (at most 2: cap must be at least 2, else CP_ERANGE
+** with nothing done), and its
 ** handle (may be NULL). A vehicle of cp_controller_fleet() departs with its handle; with
 ** traffic.source = routes an unknown id is registered (CP_ERANGE beyond
 ** traffic.max_vehicles); otherwise an unknown id is ignored: *handle = -1, no command. */

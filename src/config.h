@@ -101,17 +101,17 @@ typedef struct cp_traffic_cfg {
 } cp_traffic_cfg;
 
 /* Who drives the automated vehicles. */
-typedef enum cp_controller {
+typedef enum cp_controller_kind {
     CP_CONTROLLER_CAVPLATOON = 0, /* this project's models, through the shim */
     CP_CONTROLLER_SUMO_CACC = 1   /* SUMO's built-in CACC car-following model, no control
                                   ** from here (the baseline of tools/bench) */
-} cp_controller;
+} cp_controller_kind; /* (cp_controller is the public API's handle, cavplatoon.h) */
 
 extern const char *const cp_controller_names[]; /* "cavplatoon", "sumo-cacc", NULL */
 
 typedef struct cp_cav_cfg {
     int functionality; /* cp_functionality */
-    int controller;    /* cp_controller */
+    int controller;    /* cp_controller_kind */
 } cp_cav_cfg;
 
 typedef struct cp_sensors_cfg {

@@ -13,6 +13,7 @@
 
 #include <stdint.h>
 
+#include "cavplatoon.h"
 #include "cp_err.h"
 #include "cp_rng.h"
 
@@ -29,15 +30,8 @@ typedef enum cp_kind {
 ** functionalities in the order of cp_functionality (config.h), so that an automated role
 ** minus CP_ROLE_AV is its functionality. CP_ROLE_DRAW is a [vtypes] value only: the role
 ** is drawn with the traffic shares at entry, as for the corridor. */
-typedef enum cp_role {
-    CP_ROLE_THV = 0,
-    CP_ROLE_CHV = 1,
-    CP_ROLE_AV = 2,
-    CP_ROLE_CAV = 3,
-    CP_ROLE_CAVU = 4,
-    CP_ROLE_CAVU_LC = 5,
-    CP_ROLE_DRAW = 6
-} cp_role;
+/* cp_role (THV 0, CHV 1, AV 2, CAV 3, CAVu 4, CAVu-LC 5, DRAW 6) is the public API's
+** (cavplatoon.h, which adds CP_ROLE_DEFAULT -1 and CP_ROLE_LEAD 7 for its clients). */
 
 #define CP_ROLE_COUNT 6 /* the roles a vehicle can have (CP_ROLE_DRAW excluded) */
 

@@ -1,11 +1,12 @@
 /*
 ** sim.h: one run of the corridor: the step loop that couples the models to SUMO.
 **
-** Each 0.1 s tick: take one snapshot of every vehicle from the shim; for every automated
-** vehicle find its leader, measure it with the radar, compute the planner's command,
-** integrate the powertrain and send the resulting speed; drive every lane leader along its
-** profile; step SUMO; read departures, arrivals and collisions. This is the only src/ file
-** that calls the shim.
+** Each 0.1 s tick: take one snapshot of every vehicle from the shim and find the leaders;
+** hand it to the controller (the public API, cavplatoon.h; src/ctl.c), which measures, plans,
+** integrates the powertrains, drives the lane leaders along their profiles and answers with
+** commands; apply them; step SUMO; report departures, arrivals and collisions to the
+** controller. sim.c is the only src/ file that calls the shim: the controller is a client's
+** library like any other (issue 19).
 */
 #ifndef CP_SIM_H
 #define CP_SIM_H

@@ -1,7 +1,8 @@
 /*
 ** sim_cav.c: one automated vehicle's tick (spec 10, steps 1-4): find its radar targets from
 ** the snapshot, classify them with SVIS (or the perfect baseline), choose the planner
-** (spec 4), compute the command, integrate the powertrain and command the speed.
+** (spec 4), compute the command, integrate the powertrain and command the speed (into the
+** vehicle's pending command, ctl.c).
 **
 ** Targets, from the snapshot's leader links (SUMO's getLeader, so they follow the lane
 ** across edges): the immediate predecessor within radar range (CAV types) and its own
@@ -65,11 +66,11 @@ static int conn_lower_bound(const sim *s, double x_m) {
 ** range (s->conn is sorted by x). */
 static int gather_candidates(sim *s, const veh *e, double t_state_s) {
     const cp_v2v_params *vp = &s->cfg->v2v;
-    const sv_vehicle *me = &s->snap[e->snap];
+    const cp_vehicle_state *me = &s->snap[e->snap];
     int n = 0;
     for (int k = conn_lower_bound(s, me->x_m - vp->range_m); k < s->nconn; k++) {
         int j = s->conn[k];
-        const sv_vehicle *o = &s->snap[s->v[j].snap];
+        const cp_vehicle_state *o = &s->snap[s->v[j].snap];
         if (o->x_m > me->x_m + vp->range_m) {
             break;
         }
@@ -114,7 +115,7 @@ static cp_verdict classify(sim *s, veh *e, int r, int t, double t_state_s, int *
     if (s->svis.perfect) {
         verdict = cp_svis_target_perfect(st, true_sender, t_state_s);
     } else {
-        const sv_vehicle *me = &s->snap[e->snap], *tg = &s->snap[s->v[t].snap];
+        const cp_vehicle_state *me = &s->snap[e->snap], *tg = &s->snap[s->v[t].snap];
         cp_svis_radar radar;
         cp_svis_radar_measure(&radar, &s->svis, tg->x_m - me->x_m, tg->y_m - me->y_m,
                               tg->v_mps - me->v_mps, &e->radar);
@@ -147,18 +148,18 @@ static int identified_accel(const sim *s, const veh *e, int r, double t_state_s,
     return 1;
 }
 
+/* The verdicts shown in FCD (svis_* parameters), as a command when one changed. */
 static int show_verdicts(sim *s, veh *e) {
-    static const char *const keys[SIM_ROLES] = {"svis_front", "svis_second", "svis_left",
-                                                "svis_right"};
+    (void)s;
     for (int r = 0; r < SIM_ROLES; r++) {
         cp_verdict now = e->svis[r].verdict;
         if (now != e->shown[r] || e->commanded == 0) {
-            int rc = sv_set_param(s->sumo, e->id, keys[r], cp_verdict_names[now]);
-            if (rc != CP_OK) {
-                return rc;
-            }
+            e->cmd.flags |= CP_CMD_SVIS;
+            e->cmd.svis_changed |= 1u << r;
             e->shown[r] = now;
         }
+        e->cmd.svis[r] = (int)now;
+        snprintf(e->cmd.svis_name[r], sizeof e->cmd.svis_name[r], "%s", cp_verdict_names[now]);
     }
     return CP_OK;
 }
@@ -167,7 +168,7 @@ int sim_cav_tick(sim *s, veh *v, double t_s) {
     const cp_config *c = s->cfg;
     const cp_functionality func = (cp_functionality)v->func;
     const double dt = c->run.step_s, t_state = t_s - dt;
-    const sv_vehicle *me = &s->snap[v->snap];
+    const cp_vehicle_state *me = &s->snap[v->snap];
     if (!v->started) {
         /* steady state at the speed it entered with */
         sim_cav_depart(s, v, me->v_mps);
@@ -198,7 +199,7 @@ int sim_cav_tick(sim *s, veh *v, double t_s) {
         }
     }
     if (front >= 0) {
-        const sv_vehicle *f = &s->snap[s->v[front].snap];
+        const cp_vehicle_state *f = &s->snap[s->v[front].snap];
         double dist = me->gap_m + f->length_m + f->gap_m;
         if (f->has_leader && dist <= c->sensors.radar_max_range_m) {
             second = sim_index(s, f->leader);
@@ -235,7 +236,7 @@ int sim_cav_tick(sim *s, veh *v, double t_s) {
 
     in.leader.found = 0;
     if (front >= 0) {
-        const sv_vehicle *f = &s->snap[s->v[front].snap];
+        const cp_vehicle_state *f = &s->snap[s->v[front].snap];
         in.leader.found = 1;
         in.leader_id = front;
         in.leader.gap_m = me->gap_m + c->sensors.radar_range_sd_m * cp_rng_normal(&v->radar);

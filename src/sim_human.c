@@ -33,6 +33,8 @@
 ** model drives off when its own law says so, so an EIDM type aborts the run at the first
 ** restart. Without a reaction time EIDM asserts nothing there; its speed is never used.
 */
+#include <stdio.h>
+
 #include "sim_int.h"
 
 static int is_paper(const sim *s) {
@@ -40,42 +42,38 @@ static int is_paper(const sim *s) {
 }
 
 int sim_human_depart(sim *s, veh *v) {
+    cp_command *cmd = &v->cmd;
     if (is_paper(s)) {
-        int rc = sv_take_control(s->sumo, v->id);
-        if (rc == CP_OK) {
-            /* the user's vType keeps its lane changing (the paper's driver has none: frozen
-            ** lanes would leave it stuck where its lane ends, e.g. at a merge) */
-            rc = v->own_type ? sv_own_lane_changes(s->sumo, v->id)
-                             : sv_freeze_lanes(s->sumo, v->id);
-        }
-        const char *paper_type = v->kind == CP_KIND_CHV ? "CHV@paper" : "THV@paper";
-        int exists = 0;
-        if (rc == CP_OK && !v->ramp && !v->own_type) {
-            rc = sv_type_exists(s->sumo, paper_type, &exists);
-        }
-        if (rc == CP_OK && exists) {
-            rc = sv_set_type(s->sumo, v->id, paper_type);
+        /* the user's vType keeps its lane changing (the paper's driver has none: frozen
+        ** lanes would leave it stuck where its lane ends, e.g. at a merge) */
+        cmd->flags |= CP_CMD_TAKE_CONTROL |
+                      (v->own_type ? CP_CMD_OWN_LANE_CHANGES : CP_CMD_FREEZE_LANES);
+        if (!v->ramp && !v->own_type) {
+            /* THV@paper / CHV@paper where the scenario defines them (the client checks) */
+            cmd->flags |= CP_CMD_TYPE | CP_CMD_TYPE_IF_DEFINED;
+            snprintf(cmd->type, sizeof cmd->type, "%s",
+                     v->kind == CP_KIND_CHV ? "CHV@paper" : "THV@paper");
         }
         cp_rng_seed(&v->human_rng, s->cfg->traffic.seed,
                     cp_rng_stream(CP_RNG_HUMAN, (uint64_t)(v - s->v)));
         cp_human_init(&v->human, &s->human, v->tau_s, s->cfg->run.step_s, 0.0, &v->human_rng);
-        return rc;
+        return CP_OK;
     }
     v->exact = 0;
     if (v->own_type) {
         return CP_OK; /* SUMO drives the user's vType as it is (see the header) */
     }
-    int rc = s->cfg->scenario.humans_change_lanes ? CP_OK : sv_freeze_lanes(s->sumo, v->id);
-    if (rc == CP_OK) {
-        rc = sv_set_tau(s->sumo, v->id, v->tau_s);
+    if (!s->cfg->scenario.humans_change_lanes) {
+        cmd->flags |= CP_CMD_FREEZE_LANES;
     }
-    v->exact = 0;
-    return rc;
+    cmd->flags |= CP_CMD_TAU;
+    cmd->tau_s = v->tau_s;
+    return CP_OK;
 }
 
 /* The leader of v this tick (vehicle index), or -1. */
 static int leader_of(const sim *s, const veh *v) {
-    const sv_vehicle *me = &s->snap[v->snap];
+    const cp_vehicle_state *me = &s->snap[v->snap];
     if (!me->has_leader) {
         return -1;
     }
@@ -91,10 +89,13 @@ int sim_human_tick(sim *s, veh *v) {
             return CP_OK;
         }
         v->exact = exact;
-        int rc = sv_set_type(s->sumo, v->id, exact ? "CHV_EXACT" : "CHV");
-        return rc == CP_OK ? sv_set_tau(s->sumo, v->id, v->tau_s) : rc;
+        /* the driver's own headway again after the switch (setType replaces it) */
+        v->cmd.flags |= CP_CMD_TYPE | CP_CMD_TAU;
+        snprintf(v->cmd.type, sizeof v->cmd.type, "%s", exact ? "CHV_EXACT" : "CHV");
+        v->cmd.tau_s = v->tau_s;
+        return CP_OK;
     }
-    const sv_vehicle *me = &s->snap[v->snap];
+    const cp_vehicle_state *me = &s->snap[v->snap];
     cp_human_input in = {.has_leader = li >= 0, .exact = exact};
     if (li >= 0) {
         in.gap_m = me->gap_m;

@@ -1,12 +1,16 @@
 /*
-** sim_int.h: the step loop's internal state, shared by sim.c (run lifecycle, the tick, SUMO
-** traffic) and sim_cav.c (what one automated vehicle does in a tick). Not a public header.
+** sim_int.h: the controller's internal state (struct cp_controller of the public
+** cavplatoon.h), shared by ctl.c (its lifecycle, the tick, departures), sim_cav.c (what one
+** automated vehicle does in a tick), sim_human.c, sim_lc.c, sim_vtypes.c and sim_report.c.
+** None of them talks to SUMO: what SUMO is to do goes into each vehicle's pending command
+** (veh.cmd), handed to the client at the end of the tick. Not a public header.
 */
 #ifndef CP_SIM_INT_H
 #define CP_SIM_INT_H
 
 #include <stdio.h>
 
+#include "cavplatoon.h"
 #include "config.h"
 #include "cp_rng.h"
 #include "fleet.h"
@@ -19,8 +23,6 @@
 #include "powertrain.h"
 #include "profile.h"
 #include "sim.h"
-#include "sim_gui.h"
-#include "sumo_shim.h"
 #include "svis.h"
 #include "v2v.h"
 
@@ -45,7 +47,7 @@ typedef struct sim_lc_event {
 } sim_lc_event;
 
 typedef struct veh {
-    char id[SV_ID_MAX];
+    char id[CP_ID_MAX];
     cp_kind kind;
     int func;          /* automated: its functionality (cp_functionality); with
                        ** traffic.source = routes it may differ per vehicle ([vtypes]) */
@@ -62,6 +64,7 @@ typedef struct veh {
     cp_rng radar;      /* the ego radar's noise (ACC range and rate, SVIS measurements) */
     double v_cmd_mps;  /* speed commanded for the end of the current step */
     int send;          /* 1 when v_cmd_mps is to be sent this tick */
+    cp_command cmd;    /* what SUMO is to do for this vehicle, gathered over the tick */
     int commanded;
     int started;       /* automated: models initialised (at the first tick) */
     cp_v2v_channel v2v;        /* connected vehicles: this vehicle's broadcasts */
@@ -78,7 +81,7 @@ typedef struct veh {
     int ramp;                  /* a ramp vehicle of a site (keeps its ramp type) */
     cp_lc_state lc;            /* CAVu-LC */
     int last_lane;             /* lane index at the previous tick, -1 before the first */
-    char last_lane_id[SV_ID_MAX]; /* and its lane id (an index change from one edge to the
+    char last_lane_id[CP_ID_MAX]; /* and its lane id (an index change from one edge to the
                                   ** next is no lane change) */
     int lane_changes;          /* lane changes carried out */
     int lc_requests;           /* lane changes requested */
@@ -86,7 +89,7 @@ typedef struct veh {
     sim_lc_event lc_ev[2];     /* open blocking events, left and right (sim_lc.c) */
     int lc_seen;               /* sim_lc_tick ran before for this vehicle */
     int lc_seen_lane;          /* lane index at its previous call */
-    char lc_seen_lane_id[SV_ID_MAX]; /* and its lane id (the edge must be the same) */
+    char lc_seen_lane_id[CP_ID_MAX]; /* and its lane id (the edge must be the same) */
     double lc_join_s;          /* time of the last lane change, while waiting for CACC [s] */
     int lc_joining;            /* 1: changed lanes and not yet in CACC/CACCu (10 s limit);
                                ** 2: platooning since the change */
@@ -101,9 +104,8 @@ typedef struct veh {
 
 typedef struct sim {
     const cp_config *cfg;
-    const cp_sim_opts *opts;
+    const cp_sim_opts *opts; /* out_dir (NULL: no file) and trace */
     cp_run_result *res;
-    sv_sim *sumo;
     veh *v;
     int nv;             /* vehicles in the table */
     int cap;            /* its capacity (traffic.max_vehicles with source = routes) */
@@ -111,14 +113,9 @@ typedef struct sim {
     cp_rng entry_rng;   /* source = routes: kinds drawn at entry */
     cp_rng tau_rng;     /* and the drivers' headways */
     cp_idmap ids;
-    cp_gui_view gui;    /* --gui: the sumo-gui view (sim_gui.h) */
     cp_profile *profiles;
-    sv_vehicle *snap;
-    size_t snap_cap, nsnap;
-    char (*idbuf)[SV_ID_MAX];
-    size_t idbuf_cap;
-    sv_collision *coll;
-    size_t coll_cap;
+    const cp_vehicle_state *snap; /* the client's world state, during a tick only */
+    size_t nsnap;
     int *conn;          /* connected vehicles present this tick, sorted by x */
     int nconn;
     cp_svis_cand *cands; /* scratch for one SVIS step */
@@ -152,8 +149,9 @@ typedef struct sim {
 } sim;
 
 /* traffic.source = routes, before the first step (sim_vtypes.c): every [vtypes] id must be
-** a vType of the scenario (else CP_EINVAL at the config line); sumo-cacc needs SUMO_CACC. */
-int sim_vtypes_check(sim *s, cp_diag *d);
+** one of the scenario's n vTypes `ids` (else CP_EINVAL at the config line); sumo-cacc
+** needs SUMO_CACC. */
+int sim_vtypes_check(sim *s, const char (*ids)[CP_ID_MAX], size_t n, cp_diag *d);
 
 /* The role of the vehicle `id` of vType `type` entering from the route files, drawn with
 ** the uniform u (cp_fleet_entry), into v's kind, func, own_type and ramp; CP_EINVAL naming
@@ -161,13 +159,14 @@ int sim_vtypes_check(sim *s, cp_diag *d);
 int sim_vtypes_entry(sim *s, veh *v, const char *type, double u, double t_s, cp_diag *d);
 
 /* After init_vehicle: a human of the user's own vType with [human] model = sumo gets its
-** vType's tau and minGap as its spacing policy (metrics); nothing else changes. */
-int sim_vtypes_policy(sim *s, veh *v, const char *type, cp_diag *d);
+** vType's tau and minGap (SUMO's, from the client) as its spacing policy (metrics); nothing
+** else changes. */
+int sim_vtypes_policy(sim *s, veh *v, double tau_s, double min_gap_m, cp_diag *d);
 
 /* 1 when SUMO lane ids a and b ("<edge>_<index>") are on the same edge. */
 int sim_same_edge(const char *a, const char *b);
 
-/* Sets the FCD parameters ctrl/ctrl_id and the colour of v for mode ctrl. */
+/* Sets the FCD parameters ctrl/ctrl_id and the colour of v for mode ctrl (as a command). */
 int sim_set_ctrl(sim *s, veh *v, cp_ctrl ctrl);
 
 /* Index in s->v of the vehicle the snapshot names `id`, or -1. */

@@ -47,6 +47,9 @@ static void csv_num(FILE *f, double x) {
 }
 
 int sim_lc_open(sim *s, cp_diag *d) {
+    if (s->opts->out_dir == NULL) {
+        return CP_OK; /* a client that wants no files */
+    }
     char path[CP_CFG_STR_MAX + 64];
     snprintf(path, sizeof path, "%s/lc_blocked.csv", s->opts->out_dir);
     s->lc_events = fopen(path, "w");
@@ -198,7 +201,7 @@ void sim_lc_table(sim *s) {
         if (v->state != VEH_DRIVING || v->snap < 0) {
             continue;
         }
-        const sv_vehicle *sn = &s->snap[v->snap];
+        const cp_vehicle_state *sn = &s->snap[v->snap];
         cp_nb_entry *e = &s->nb[s->nnb++];
         e->lane = sn->lane_index;
         e->pos_m = sn->lane_pos_m;
@@ -412,5 +415,8 @@ int sim_lc_tick(sim *s, veh *e, double t_s) {
         t_s - e->lc_align_last_s <= SIM_LC_AFTER_ALIGN_S) {
         s->lc_align_changes++;
     }
-    return sv_change_lane(s->sumo, e->id, me->lane + offset[dec.lane], SIM_LC_REQUEST_S);
+    e->cmd.flags |= CP_CMD_LANE;
+    e->cmd.lane_index = me->lane + offset[dec.lane];
+    e->cmd.lane_hold_s = SIM_LC_REQUEST_S;
+    return CP_OK;
 }

@@ -269,11 +269,12 @@ int sim_report(sim *s, cp_diag *d) {
     }
     char path[CP_CFG_STR_MAX + 64];
     snprintf(path, sizeof path, "%s/vehicles.csv", s->opts->out_dir);
-    FILE *f = rc == CP_OK ? fopen(path, "w") : NULL;
+    int files = s->opts->out_dir != NULL; /* NULL: a client that wants no files */
+    FILE *f = rc == CP_OK && files ? fopen(path, "w") : NULL;
     /* an output that cannot be written is a runtime failure (exit 1), not bad input */
-    if (rc == CP_OK && f == NULL) {
+    if (rc == CP_OK && files && f == NULL) {
         rc = cp_diag_set(d, CP_ERR, path, 0, "cannot write");
-    } else if (rc == CP_OK) {
+    } else if (rc == CP_OK && files) {
         int wrc = cp_metrics_write_csv(f, mv, s->nv, ids_v, roles_v, d);
         rc = cp_rundir_close(f, path, wrc == CP_OK ? d : NULL);
         if (wrc != CP_OK) {

@@ -15,6 +15,7 @@
 ** vTypeDistributions (whose vehicles enter with a member's vType, the id to map) and vTypes
 ** no vehicle uses, neither of which needs a role.
 */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -28,7 +29,7 @@ static int sumo_default(const char *type) {
 }
 
 /* "the scenario's vTypes: a, b, c" (SUMO's DEFAULT_* left out), cut to fit cap. */
-static void list_types(char (*ids)[SV_ID_MAX], size_t n, char *buf, size_t cap) {
+static void list_types(const char (*ids)[CP_ID_MAX], size_t n, char *buf, size_t cap) {
     size_t used = 0;
     int k = 0;
     buf[0] = '\0';
@@ -44,23 +45,17 @@ static void list_types(char (*ids)[SV_ID_MAX], size_t n, char *buf, size_t cap) 
     }
 }
 
-int sim_vtypes_check(sim *s, cp_diag *d) {
+int sim_vtypes_check(sim *s, const char (*ids)[CP_ID_MAX], size_t n, cp_diag *d) {
     const cp_vtypes *m = &s->cfg->vtypes;
-    size_t n = 0;
-    int rc = sv_type_ids(s->sumo, s->idbuf, s->idbuf_cap, &n);
-    if (rc != CP_OK && rc != CP_ERANGE) {
-        return cp_diag_set(d, rc, NULL, 0, "SUMO: vehicle types: %s", sv_errmsg(s->sumo));
-    }
-    n = n < s->idbuf_cap ? n : s->idbuf_cap;
     for (int i = 0; i < m->n; i++) {
         const cp_vtype_entry *e = &m->e[i];
         int found = 0;
         for (size_t k = 0; k < n && !found; k++) {
-            found = strcmp(s->idbuf[k], e->id) == 0;
+            found = strcmp(ids[k], e->id) == 0;
         }
         if (!found) {
             char have[400];
-            list_types(s->idbuf, n, have, sizeof have);
+            list_types(ids, n, have, sizeof have);
             return cp_diag_set(d, CP_EINVAL, e->line > 0 ? m->file : NULL, e->line,
                                "%s[vtypes] %s = %s: the scenario has no vType '%s' (it has: "
                                "%s; a route file's vType is read with its vehicles, so one "
@@ -73,7 +68,7 @@ int sim_vtypes_check(sim *s, cp_diag *d) {
     if (s->cfg->cav.controller == CP_CONTROLLER_SUMO_CACC) {
         int found = 0;
         for (size_t k = 0; k < n && !found; k++) {
-            found = strcmp(s->idbuf[k], "SUMO_CACC") == 0;
+            found = strcmp(ids[k], "SUMO_CACC") == 0;
         }
         if (!found) {
             return cp_diag_set(d, CP_EINVAL, NULL, 0, "cav.controller = sumo-cacc hands the "
@@ -127,23 +122,20 @@ int sim_vtypes_entry(sim *s, veh *v, const char *type, double u, double t_s, cp_
     return CP_OK;
 }
 
-int sim_vtypes_policy(sim *s, veh *v, const char *type, cp_diag *d) {
+int sim_vtypes_policy(sim *s, veh *v, double tau_s, double min_gap_m, cp_diag *d) {
     if (!v->own_type || v->kind == CP_KIND_AUTO) {
         return CP_OK;
     }
     /* a human of the user's vType, driven by SUMO: its spacing policy is its vType's own
-    ** (tau, minGap), for the spacing error of the metrics (metrics.h) */
-    char tau[64], gap[64];
-    int rc = sv_type_value(s->sumo, type, "tau", tau, sizeof tau);
-    if (rc == CP_OK) {
-        rc = sv_type_value(s->sumo, type, "minGap", gap, sizeof gap);
-    }
-    if (rc != CP_OK) {
-        return cp_diag_set(d, rc, NULL, 0, "SUMO: vType %s: %s", type, sv_errmsg(s->sumo));
+    ** (tau, minGap, as the client read them from SUMO), for the spacing error of the
+    ** metrics (metrics.h) */
+    if (!isfinite(tau_s) || !isfinite(min_gap_m)) {
+        return cp_diag_set(d, CP_EINVAL, NULL, 0, "vehicle '%s': its vType's tau or minGap "
+                           "is not a number", v->id);
     }
     if (s->cfg->human.model == CP_HUMAN_MODEL_SUMO) {
-        v->tau_s = strtod(tau, NULL);
-        cp_metrics_vehicle_init(&v->metrics, v->kind, v->tau_s, strtod(gap, NULL));
+        v->tau_s = tau_s;
+        cp_metrics_vehicle_init(&v->metrics, v->kind, v->tau_s, min_gap_m);
     }
     return CP_OK;
 }
