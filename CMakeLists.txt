@@ -1,7 +1,9 @@
 # cavplatoon: a C controller for connected automated vehicles, coupled to SUMO.
 #
-# Targets: cp_core (pure C11 models, no SUMO), sv_shim (the C++17 bridge over libsumo or
-# libtraci, the only code that includes SUMO), cp_sim (the step loop) and the cavplatoon CLI.
+# Targets: cp_core (pure C11 models and the controller, no SUMO), libcavplatoon.so (the same
+# objects: the public C API, src/cavplatoon.h), sv_shim (the C++17 bridge over libsumo or
+# libtraci, the only code that includes SUMO), the step loop (src/sim.c, a client of the API)
+# and the cavplatoon CLI.
 cmake_minimum_required(VERSION 3.18)
 project(cavplatoon VERSION 0.1.0 LANGUAGES C CXX)
 
@@ -47,6 +49,68 @@ target_compile_definitions(cp_core PUBLIC _POSIX_C_SOURCE=200809L)
 # Default paths of the configuration (scenario files, NGSIM data) are relative to the
 # project's root, wherever the command runs from.
 target_compile_definitions(cp_core PRIVATE CP_PROJECT_ROOT="${CMAKE_SOURCE_DIR}")
+# Position-independent: the same objects also make libcavplatoon.so (below).
+set_target_properties(cp_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# libcavplatoon.so: the controller's public C API (src/cavplatoon.h, issue 19) for a user's
+# own SUMO loop. The objects of cp_core, whole, exporting only the API's functions (a
+# version script: everything else stays internal); no libsumo (the client brings its own
+# SUMO). SONAME libcavplatoon.so.<API version>.
+file(STRINGS ${CMAKE_SOURCE_DIR}/src/cavplatoon.h CP_API_LINE
+     REGEX "^#define CAVPLATOON_API_VERSION [0-9]+")
+string(REGEX REPLACE ".* ([0-9]+)$" "\\1" CP_API_VERSION "${CP_API_LINE}")
+# the build tree's include folder holds the public header alone, like the install tree
+configure_file(${CMAKE_SOURCE_DIR}/src/cavplatoon.h ${CMAKE_BINARY_DIR}/include/cavplatoon.h
+               COPYONLY)
+set(CP_API_MAP ${CMAKE_BINARY_DIR}/cavplatoon.map)
+file(WRITE ${CP_API_MAP} "CAVPLATOON_${CP_API_VERSION} {\n  global:\n    cp_controller_*;\n"
+     "    cp_status_name;\n    cp_api_version;\n    cp_mode_name;\n    cp_svis_param_name;\n"
+     "  local:\n    *;\n};\n")
+add_library(cavplatoon_lib SHARED ${CMAKE_SOURCE_DIR}/src/cavplatoon.h)
+set_target_properties(cavplatoon_lib PROPERTIES OUTPUT_NAME cavplatoon EXPORT_NAME cavplatoon
+  VERSION ${CP_API_VERSION}.${PROJECT_VERSION_MINOR}.${PROJECT_VERSION_PATCH}
+  SOVERSION ${CP_API_VERSION} LINKER_LANGUAGE C PUBLIC_HEADER ${CMAKE_SOURCE_DIR}/src/cavplatoon.h
+  LINK_DEPENDS ${CP_API_MAP})
+target_link_libraries(cavplatoon_lib PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,cp_core>")
+target_link_options(cavplatoon_lib PRIVATE -Wl,--version-script=${CP_API_MAP}
+                                           -Wl,--no-undefined)
+target_include_directories(cavplatoon_lib INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+add_library(cavplatoon::cavplatoon ALIAS cavplatoon_lib)
+
+# cmake --install build --prefix P: P/lib/libcavplatoon.so*, P/include/cavplatoon.h,
+# P/lib/pkgconfig/cavplatoon.pc, P/lib/cmake/cavplatoon/ (find_package(cavplatoon) gives
+# cavplatoon::cavplatoon).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS cavplatoon_lib EXPORT cavplatoonTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        PUBLIC_HEADER DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT cavplatoonTargets NAMESPACE cavplatoon::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cavplatoon)
+file(WRITE ${CMAKE_BINARY_DIR}/cavplatoonConfig.cmake
+     "# find_package(cavplatoon): the imported target cavplatoon::cavplatoon\n"
+     "include(\"\${CMAKE_CURRENT_LIST_DIR}/cavplatoonTargets.cmake\")\n")
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/cavplatoonConfigVersion.cmake
+  VERSION ${CP_API_VERSION}.${PROJECT_VERSION_MINOR}.${PROJECT_VERSION_PATCH}
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/cavplatoonConfig.cmake
+              ${CMAKE_BINARY_DIR}/cavplatoonConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cavplatoon)
+# ${prefix} relative to the .pc file, so that a copied install tree still works
+file(CONFIGURE OUTPUT ${CMAKE_BINARY_DIR}/cavplatoon.pc @ONLY CONTENT
+"prefix=\${pcfiledir}/../..
+libdir=\${prefix}/@CMAKE_INSTALL_LIBDIR@
+includedir=\${prefix}/@CMAKE_INSTALL_INCLUDEDIR@
+
+Name: cavplatoon
+Description: cavplatoon's controller for connected automated vehicles (C API, no SUMO)
+Version: @CP_API_VERSION@.@PROJECT_VERSION_MINOR@.@PROJECT_VERSION_PATCH@
+Cflags: -I\${includedir}
+Libs: -L\${libdir} -lcavplatoon
+")
+install(FILES ${CMAKE_BINARY_DIR}/cavplatoon.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
 # The shim, built once against libsumo (in-process) and once against libtraci (socket,
 # drives a running sumo-gui). src/ does not change between the two.

@@ -19,7 +19,7 @@
 ** the vehicles come from the client's route files. At the end cp_controller_finish() and
 ** cp_controller_summary_json() give summary.json's content.
 **
-** Conventions (the same as cavplatoon's own SUMO loop, shim/sumo_shim.h):
+** Conventions (those of cavplatoon's own SUMO loop; docs/API.md):
 ** - t_s is the simulation time after the last step (libsumo Simulation.getTime()), i.e.
 **   the time of the step about to be computed; the snapshot is the state at t_s - step_s.
 ** - lane_pos_m and x_m, y_m are the front bumper (SUMO's reference point).

@@ -7,7 +7,12 @@ file(GLOB CP_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
 foreach(src ${CP_UNIT_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE cp_core PkgConfig::CMOCKA)
+  if(name STREQUAL "test_api")
+    # the public API through the shared library alone, as a client sees it
+    target_link_libraries(${name} PRIVATE cavplatoon::cavplatoon PkgConfig::CMOCKA m)
+  else()
+    target_link_libraries(${name} PRIVATE cp_core PkgConfig::CMOCKA)
+  endif()
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES LABELS unit TIMEOUT 300
                        ENVIRONMENT "CP_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
