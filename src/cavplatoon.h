@@ -256,7 +256,9 @@ int cp_controller_check_network(cp_controller *c, const char *edge, int n_lanes,
 /* With traffic.source = routes, before the first step: the n vTypes the scenario defines
 ** (libsumo VehicleType.getIDList). Every [vtypes] id must be one of them (CP_EINVAL at its
 ** configuration line); with cav.controller = sumo-cacc SUMO_CACC must be. A vehicle of an
-** unmapped vType fails at its departure. */
+** unmapped vType fails at its departure. The controller keeps the list: a vehicle of one of
+** our vType names keeps its vType where the scenario lacks the project's type it would get.
+** Without this call every type is taken to exist. */
 int cp_controller_check_vtypes(cp_controller *c, const char (*types)[CP_ID_MAX], size_t n);
 
 /* ---- one step ---- */

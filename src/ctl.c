@@ -584,6 +584,7 @@ static void sim_free(sim *s) {
     json_decref(s->teleports);
     json_decref(s->removals);
     cp_idmap_free(&s->ids);
+    free(s->vtype_ids);
 }
 
 /* Identification-time samples kept per role for the median and 90th percentile. */

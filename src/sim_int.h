@@ -113,6 +113,8 @@ typedef struct sim {
     cp_rng entry_rng;   /* source = routes: kinds drawn at entry */
     cp_rng tau_rng;     /* and the drivers' headways */
     cp_idmap ids;
+    char (*vtype_ids)[CP_ID_MAX]; /* the scenario's vTypes (cp_controller_check_vtypes) */
+    size_t n_vtypes;
     cp_profile *profiles;
     const cp_vehicle_state *snap; /* the client's world state, during a tick only */
     size_t nsnap;
@@ -162,6 +164,10 @@ int sim_vtypes_entry(sim *s, veh *v, const char *type, double u, double t_s, cp_
 ** vType's tau and minGap (SUMO's, from the client) as its spacing policy (metrics); nothing
 ** else changes. */
 int sim_vtypes_policy(sim *s, veh *v, double tau_s, double min_gap_m, cp_diag *d);
+
+/* 1 when the scenario defines vType `type` (as the client listed them before the first
+** step; 1 when it did not list them). */
+int sim_has_vtype(const sim *s, const char *type);
 
 /* 1 when SUMO lane ids a and b ("<edge>_<index>") are on the same edge. */
 int sim_same_edge(const char *a, const char *b);

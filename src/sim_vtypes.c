@@ -45,8 +45,29 @@ static void list_types(const char (*ids)[CP_ID_MAX], size_t n, char *buf, size_t
     }
 }
 
+int sim_has_vtype(const sim *s, const char *type) {
+    if (s->vtype_ids == NULL) {
+        return 1; /* the client did not tell: as if every type were there */
+    }
+    for (size_t k = 0; k < s->n_vtypes; k++) {
+        if (strcmp(s->vtype_ids[k], type) == 0) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
 int sim_vtypes_check(sim *s, const char (*ids)[CP_ID_MAX], size_t n, cp_diag *d) {
     const cp_vtypes *m = &s->cfg->vtypes;
+    /* kept for sim_has_vtype: the scenario's vTypes before the first step (a route file's
+    ** vType read later, beyond --route-steps, is not in it: define vTypes first) */
+    free(s->vtype_ids);
+    s->vtype_ids = calloc(n > 0 ? n : 1, sizeof *s->vtype_ids);
+    if (s->vtype_ids == NULL) {
+        return cp_diag_set(d, CP_ENOMEM, NULL, 0, "out of memory");
+    }
+    memcpy(s->vtype_ids, ids, n * sizeof *ids);
+    s->n_vtypes = n;
     for (int i = 0; i < m->n; i++) {
         const cp_vtype_entry *e = &m->e[i];
         int found = 0;
@@ -110,13 +131,7 @@ int sim_vtypes_entry(sim *s, veh *v, const char *type, double u, double t_s, cp_
                                 : NULL;
         for (int k = 0; k < 2 && !v->own_type; k++) {
             const char *t = k == 0 ? need : exact;
-            int exists = 1;
-            int rc = t != NULL ? sv_type_exists(s->sumo, t, &exists) : CP_OK;
-            if (rc != CP_OK) {
-                return cp_diag_set(d, rc, NULL, 0, "SUMO: vehicle types: %s",
-                                   sv_errmsg(s->sumo));
-            }
-            v->own_type = !exists;
+            v->own_type = t != NULL && !sim_has_vtype(s, t);
         }
     }
     return CP_OK;
