@@ -141,6 +141,9 @@ foreach(cli cavplatoon-libsumo cavplatoon-traci)
   target_compile_definitions(${cli} PRIVATE CP_VERSION="${PROJECT_VERSION}")
 endforeach()
 
+# The Python binding over libcavplatoon (tools/python/CMakeLists.txt)
+add_subdirectory(tools/python)
+
 enable_testing()
 add_subdirectory(tests)
 

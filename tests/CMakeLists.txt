@@ -38,3 +38,8 @@ foreach(script ${CP_TOOL_TESTS})
 endforeach()
 # starts its own sshd, as root: exit 77 (not root, or openssh-server missing) is a skip
 set_tests_properties(ttest_sweep_ssh PROPERTIES SKIP_RETURN_CODE 77)
+
+# The C layout of cavplatoon.h's structures, flags and enums (tests/api_layout.c) that
+# ttest_python_binding compares with the Python binding's ctypes declarations.
+add_executable(api_layout api_layout.c)
+target_link_libraries(api_layout PRIVATE cavplatoon::cavplatoon)
