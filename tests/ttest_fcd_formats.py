@@ -21,6 +21,7 @@ gz every step, gz every 1 s, xml every 0.5 s. Checked:
 """
 
 import gzip
+import json
 import math
 import os
 import re
@@ -189,9 +190,13 @@ def main():
               "SIGTERM: exit 3, the folder kept with its fcd.xml.gz (%s)" % err.strip())
         if os.path.isfile(os.path.join(out, "fcd.xml.gz")):
             s = steps(os.path.join(out, "fcd.xml.gz"))
-            check(0 < len(s) < 2400 and body(os.path.join(out, "fcd.xml.gz")).rstrip()
-                  .endswith(b"</fcd-export>"),
-                  "SIGTERM: the gz is whole, %d timesteps of 0.5 s" % len(s))
+            with open(os.path.join(out, "summary.json")) as f:
+                summ = json.load(f)
+            want = math.ceil(summ["steps"] / 5)
+            check(summ["status"] == "interrupted" and len(s) == want and
+                  body(os.path.join(out, "fcd.xml.gz")).rstrip().endswith(b"</fcd-export>"),
+                  "SIGTERM: the gz is whole, %d timesteps of 0.5 s for the run's %d steps"
+                  % (len(s), summ["steps"]))
 
         # a period that is no whole number of steps
         out = os.path.join(w, "bad")
