@@ -13,7 +13,12 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 cmake --install "$CP_BUILD_DIR" --prefix "$work/p" >/dev/null
 export PKG_CONFIG_PATH="$work/p/lib/pkgconfig"
 mkdir -p "$work/b"
-make -s -C "$CP_SOURCE_DIR/tests/api_client" OUT="$work/b" >/dev/null || fail "client build"
+# a sanitized library (CP_SANITIZE tree) needs a sanitized client (the ASan runtime first)
+san=""
+if readelf -d "$work/p/lib/libcavplatoon.so.1" | grep NEEDED | grep -q libasan; then
+    san="-fsanitize=address,undefined"
+fi
+make -s -C "$CP_SOURCE_DIR/tests/api_client" OUT="$work/b" SAN="$san" >/dev/null || fail "client build"
 lib=$(ldd "$work/b/api_client" | awk '/libcavplatoon/ {print $3}')
 [ "$(realpath "$lib")" = "$(realpath "$work/p/lib/libcavplatoon.so.1")" ] ||
     fail "the client does not load the installed library (it loads '$lib')"

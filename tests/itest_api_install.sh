@@ -37,6 +37,10 @@ echo '#include <cavplatoon.h>' > "$work/h.c"
 cc -std=c99 -Wall -Wextra -pedantic -Werror -fsyntax-only -I"$p/include" "$work/h.c" || fail "not C99"
 c++ -Wall -Werror -fsyntax-only -x c++ -I"$p/include" "$work/h.c" || fail "not C++"
 
+# an ASan + UBSan tree (CP_SANITIZE, tools/quickstart) makes a sanitized library: its
+# clients are built sanitized too (the ASan runtime must come first)
+san=""
+if readelf -d "$so" | grep NEEDED | grep -q libasan; then san="-fsanitize=address,undefined"; fi
 cat > "$work/list.c" <<'C'
 #include <stdio.h>
 #include <stdlib.h>
@@ -62,7 +66,7 @@ int main(int argc, char **argv) {
 }
 C
 export PKG_CONFIG_PATH="$p/lib/pkgconfig"
-cc -o "$work/list" "$work/list.c" $(pkg-config --cflags --libs cavplatoon) || fail "pkg-config build"
+cc $san -o "$work/list" "$work/list.c" $(pkg-config --cflags --libs cavplatoon) || fail "pkg-config build"
 out=$(LD_LIBRARY_PATH="$p/lib" "$work/list" "$CP_SOURCE_DIR/configs/default.ini")
 lanes=$(sed -n 's/^lanes *= *\([0-9]*\).*/\1/p' "$CP_SOURCE_DIR/configs/default.ini" | head -1)
 [ "$out" = "$((30 + lanes)) lead0 0.1 $api" ] || fail "pkg-config program printed '$out'"
@@ -76,7 +80,8 @@ find_package(cavplatoon 1 REQUIRED)
 add_executable(list list.c)
 target_link_libraries(list PRIVATE cavplatoon::cavplatoon)
 CM
-cmake -S "$work/cm" -B "$work/cm/b" -DCMAKE_PREFIX_PATH="$p" >/dev/null || fail "find_package"
+cmake -S "$work/cm" -B "$work/cm/b" -DCMAKE_PREFIX_PATH="$p" -DCMAKE_C_FLAGS="$san" \
+    >/dev/null || fail "find_package"
 cmake --build "$work/cm/b" >/dev/null || fail "find_package build"
 out2=$("$work/cm/b/list" "$CP_SOURCE_DIR/configs/default.ini")  # the imported target's rpath
 [ "$out2" = "$out" ] || fail "find_package program printed '$out2'"
