@@ -52,6 +52,7 @@ target_compile_definitions(cp_core PRIVATE CP_PROJECT_ROOT="${CMAKE_SOURCE_DIR}"
 # Position-independent: the same objects also make libcavplatoon.so (below).
 set_target_properties(cp_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+include(GNUInstallDirs) # before the install interface below uses CMAKE_INSTALL_INCLUDEDIR
 # libcavplatoon.so: the controller's public C API (src/cavplatoon.h, issue 19) for a user's
 # own SUMO loop. The objects of cp_core, whole, exporting only the API's functions (a
 # version script: everything else stays internal); no libsumo (the client brings its own
@@ -82,7 +83,6 @@ add_library(cavplatoon::cavplatoon ALIAS cavplatoon_lib)
 # cmake --install build --prefix P: P/lib/libcavplatoon.so*, P/include/cavplatoon.h,
 # P/lib/pkgconfig/cavplatoon.pc, P/lib/cmake/cavplatoon/ (find_package(cavplatoon) gives
 # cavplatoon::cavplatoon).
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS cavplatoon_lib EXPORT cavplatoonTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
