@@ -143,6 +143,19 @@ class Errors(unittest.TestCase):
             cavplatoon.Controller("/nonexistent/x.ini")
         self.assertIn("/nonexistent/x.ini", str(e.exception))
 
+    def test_an_id_too_long_or_a_bad_entry_raises_before_the_library(self):
+        with cavplatoon.Controller(DEFAULT, set=["run.duration_s=1"]) as c:
+            long_id = ("x" * cavplatoon.ID_MAX, "a_0", 0, 1.0, 1.0, 0.0, 20.0, 0.0, 5.0, False,
+                       "", 0.0)
+            with self.assertRaises(cavplatoon.RangeError) as e:
+                c.step(0.1, [long_id])
+            self.assertIn("64 bytes", str(e.exception))
+            with self.assertRaises(cavplatoon.InvalidArgumentError) as e:
+                c.step(0.1, [("v000", "a_0", 0, "not a number", 1.0, 0.0, 20.0, 0.0, 5.0, False,
+                              "", 0.0)])
+            self.assertIn("world state 0", str(e.exception))
+            self.assertEqual(c.step(0.1, []), [])  # still usable
+
     def test_calls_out_of_order_and_nan(self):
         with cavplatoon.Controller(DEFAULT, set=["run.duration_s=1"]) as c:
             with self.assertRaises(cavplatoon.StateError):

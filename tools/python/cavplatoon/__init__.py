@@ -442,6 +442,9 @@ class Controller:
         self._cmds_cap = 0
         self._dep_cmds = (_Command * 4)()
         self._n = ctypes.c_size_t()
+        self._bytes = {}
+        self._remove = ctypes.c_int()
+        self._remove_id = ctypes.create_string_buffer(ID_MAX)
 
     # -- lifecycle --
 
@@ -541,20 +544,32 @@ class Controller:
         buf = self._world_buffer(n)
         pack, size = _STATE_FMT.pack_into, _STATE_FMT.size
         mem = self._world_mem
+        get, enc = self._bytes.get, self._encode  # ids, lanes: encoded and checked once
         i = 0
         try:
             for i, v in enumerate(world):
                 (vid, lane, li, pos, x, y, sp, a, ln, hl, ld, gap) = v
-                bid, blane = vid.encode(), lane.encode()
-                bld = ld.encode() if hl else b""
-                if len(bid) >= ID_MAX or len(blane) >= ID_MAX or len(bld) >= ID_MAX:
-                    raise RangeError(ERANGE, "world state %d: an id of %d bytes or more: %r"
-                                     % (i, ID_MAX, (vid, lane, ld)))
-                pack(mem, i * size, bid, blane, li, pos, x, y, sp, a, ln, 1 if hl else 0, bld,
-                     gap if hl else 0.0)
+                bid = get(vid) or enc(vid)
+                blane = get(lane) or enc(lane)
+                if hl:
+                    pack(mem, i * size, bid, blane, li, pos, x, y, sp, a, ln, 1,
+                         get(ld) or enc(ld), gap)
+                else:
+                    pack(mem, i * size, bid, blane, li, pos, x, y, sp, a, ln, 0, b"", 0.0)
         except (struct.error, ValueError, TypeError, AttributeError) as e:
             raise InvalidArgumentError(EINVAL, "world state %d: %s" % (i, e))
         return self._step_buffer(h, t_s, buf, n)
+
+    def _encode(self, text):
+        """text as the NUL-terminated bytes of a CP_ID_MAX field, remembered (the cache is
+        dropped when it grows past 100,000 strings: a long run of route-file vehicles)."""
+        b = text.encode()
+        if len(b) >= ID_MAX:
+            raise RangeError(ERANGE, "an id of %d bytes or more: %r" % (ID_MAX, text))
+        if len(self._bytes) >= 100000:
+            self._bytes.clear()
+        self._bytes[text] = b
+        return b
 
     def _step_buffer(self, h, t_s, buf, n):
         if self._cmds is None:
@@ -626,10 +641,9 @@ class Controller:
 
     def fault(self, t_s):
         """The vehicle [faults] asks to remove now (once), or None."""
-        remove = ctypes.c_int()
-        buf = ctypes.create_string_buffer(ID_MAX)
+        remove, buf = self._remove, self._remove_id
         self._check(_lib.cp_controller_fault(self._h(), t_s, ctypes.byref(remove), buf,
-                                             len(buf)))
+                                             ID_MAX))
         return buf.value.decode() if remove.value else None
 
     # -- the end --
