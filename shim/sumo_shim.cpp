@@ -28,11 +28,22 @@ namespace lib = libsumo;
 
 namespace {
 
-/* Per-vehicle facts that do not change while it drives: read once. */
-struct static_info {
+/* What the shim keeps per vehicle, from its departure (or its sv_bind) to its arrival. */
+struct veh_rec {
+    std::string id;
+    /* facts that do not change while it drives: read once, again after setType/setLength */
+    bool static_ok = false;
     std::string type;
-    double length_m;
-    double min_gap_m;
+    double length_m = 0.0;
+    double min_gap_m = 0.0;
+    int user = -1;         /* sv_bind */
+    bool want_pos = false; /* sv_bind */
+    bool live = false;     /* departed, not arrived or removed */
+    std::string lane;      /* lane id at the last snapshot, and its key */
+    int lane_key = -1;
+    long snap_step = -1;   /* sv_sim.steps at its last snapshot, with the speed then */
+    double snap_v = 0.0;
+    double snap_a = 0.0;
 };
 
 } // namespace
@@ -40,7 +51,15 @@ struct static_info {
 struct sv_sim {
     int dead;
     char msg[512];
-    std::unordered_map<std::string, static_info> info;
+    /* every vehicle the shim knows, by id (node-based: the pointers below stay valid) */
+    std::unordered_map<std::string, veh_rec> recs;
+    std::vector<veh_rec *> live;      /* in the network, in departure order */
+    std::vector<veh_rec *> snap;      /* entry k of the last snapshot */
+    std::vector<std::string> departed, arrived; /* of the last step */
+    std::unordered_map<std::string, int> lane_keys; /* lane id -> key */
+    std::vector<int> lane_index;                     /* key -> lane index */
+    long steps;       /* sv_step calls */
+    double ts;        /* SUMO's step length TS [s] (Simulation::getDeltaT) */
 };
 
 static bool g_open = false; /* libsumo is one instance per process */
@@ -99,16 +118,52 @@ static int copy_ids(const std::vector<std::string> &v, char (*ids)[SV_ID_MAX], s
     return v.size() > cap ? CP_ERANGE : CP_OK;
 }
 
-static const static_info &info_of(sv_sim *s, const std::string &id) {
-    auto it = s->info.find(id);
-    if (it != s->info.end()) {
+/* The static facts of r, read when missing. */
+static const veh_rec &with_static(veh_rec &r) {
+    if (!r.static_ok) {
+        r.type = lib::Vehicle::getTypeID(r.id);
+        r.length_m = lib::Vehicle::getLength(r.id);
+        r.min_gap_m = lib::Vehicle::getMinGap(r.id);
+        r.static_ok = true;
+    }
+    return r;
+}
+
+static veh_rec &rec_of(sv_sim *s, const std::string &id) {
+    auto it = s->recs.find(id);
+    if (it != s->recs.end()) {
         return it->second;
     }
-    static_info si;
-    si.type = lib::Vehicle::getTypeID(id);
-    si.length_m = lib::Vehicle::getLength(id);
-    si.min_gap_m = lib::Vehicle::getMinGap(id);
-    return s->info.emplace(id, si).first->second;
+    veh_rec &r = s->recs[id];
+    r.id = id;
+    return r;
+}
+
+/* Takes r out of the live list (arrived or removed). */
+static void unlive(sv_sim *s, veh_rec &r) {
+    if (!r.live) {
+        return;
+    }
+    r.live = false;
+    for (size_t i = 0; i < s->live.size(); i++) {
+        if (s->live[i] == &r) {
+            s->live.erase(s->live.begin() + (long)i);
+            break;
+        }
+    }
+}
+
+/* The key of a lane id, and its index read once (a lane's index is the lane's, not the
+** vehicle's: getLaneIndex is getLane()->getIndex(), as getLaneID is getLane()->getID()). */
+static int lane_key_of(sv_sim *s, const std::string &lane, const std::string &veh_id) {
+    auto it = s->lane_keys.find(lane);
+    if (it != s->lane_keys.end()) {
+        return it->second;
+    }
+    int key = (int)s->lane_index.size();
+    s->lane_index.push_back(lib::Vehicle::getLaneIndex(veh_id));
+    s->lane_keys.emplace(lane, key);
+    return key;
 }
 
 extern "C" {
@@ -196,6 +251,25 @@ int sv_open(sv_sim **out, int argc, const char *const *argv, cp_diag *d) {
         delete s;
         return code;
     }
+    /* vehicles already in the network (a loaded state) never "depart": take them as live */
+    rc = sv_guard(s, [&] {
+        s->ts = lib::Simulation::getDeltaT();
+        for (const std::string &id : lib::Vehicle::getIDList()) {
+            veh_rec &r = rec_of(s, id);
+            r.live = true;
+            s->live.push_back(&r);
+        }
+        return CP_OK;
+    });
+    if (rc != CP_OK) {
+        cp_diag_set(d, rc, nullptr, 0, "SUMO: %s", s->msg);
+        try {
+            lib::Simulation::close();
+        } catch (...) {
+        }
+        delete s;
+        return rc;
+    }
     g_open = true;
     *out = s;
     return CP_OK;
@@ -246,6 +320,26 @@ int sv_lib_version(char *buf, size_t cap) {
 int sv_step(sv_sim *s) {
     return sv_guard(s, [&] {
         lib::Simulation::step();
+        s->steps++;
+        /* the live list follows the step's departures and arrivals (kept for sv_departed
+        ** and sv_arrived, which would otherwise ask for the same lists) */
+        s->departed = lib::Simulation::getDepartedIDList();
+        s->arrived = lib::Simulation::getArrivedIDList();
+        for (const std::string &id : s->departed) {
+            veh_rec &r = rec_of(s, id);
+            if (!r.live) {
+                r.live = true;
+                s->live.push_back(&r);
+            }
+        }
+        for (const std::string &id : s->arrived) {
+            auto it = s->recs.find(id);
+            if (it != s->recs.end()) {
+                unlive(s, it->second);
+                s->recs.erase(it);
+            }
+        }
+        s->snap.clear(); /* its entries may be gone */
         return CP_OK;
     });
 }
@@ -258,80 +352,168 @@ int sv_time(sv_sim *s, double *t_s) {
 }
 
 /* Fills v's leader fields from getLeader. */
-static void leader_of(const std::string &id, double min_gap_m, double look_ahead_m,
-                      sv_vehicle *v) {
+static void leader_of(sv_sim *s, const std::string &id, double min_gap_m,
+                      double look_ahead_m, sv_vehicle *v, bool strings) {
     std::pair<std::string, double> ld = lib::Vehicle::getLeader(id, look_ahead_m);
     /* getLeader reports the gap minus the ego's minGap, and may return a leader beyond the
     ** requested distance: both are fixed here. */
     double gap = ld.second + min_gap_m;
-    if (ld.first.empty() || gap > look_ahead_m || copy_id(v->leader, ld.first) != CP_OK) {
+    if (ld.first.empty() || gap > look_ahead_m || ld.first.size() >= SV_ID_MAX) {
         v->has_leader = 0;
         v->leader[0] = '\0';
+        v->leader_user = -1;
         v->gap_m = INFINITY;
     } else {
         v->has_leader = 1;
         v->gap_m = gap;
+        auto it = s->recs.find(ld.first);
+        v->leader_user = it != s->recs.end() ? it->second.user : -1;
+        if (strings) {
+            copy_id(v->leader, ld.first);
+        } else {
+            v->leader[0] = '\0';
+        }
     }
 }
 
 int sv_leader(sv_sim *s, const char *id, double look_ahead_m, sv_vehicle *v) {
     return sv_guard(s, [&] {
-        std::string sid(id);
-        leader_of(sid, info_of(s, sid).min_gap_m, look_ahead_m, v);
+        veh_rec &r = rec_of(s, id);
+        leader_of(s, r.id, with_static(r).min_gap_m, look_ahead_m, v, true);
+        return CP_OK;
+    });
+}
+
+int sv_bind(sv_sim *s, const char *id, int user, int want_pos) {
+    return sv_guard(s, [&] {
+        veh_rec &r = rec_of(s, id);
+        r.user = user;
+        r.want_pos = want_pos != 0;
         return CP_OK;
     });
 }
 
 int sv_snapshot(sv_sim *s, sv_vehicle *buf, size_t cap, size_t *n, double look_ahead_m,
-                int with_leaders) {
+                int flags) {
     return sv_guard(s, [&] {
-        std::vector<std::string> ids = lib::Vehicle::getIDList();
-        *n = ids.size();
-        for (size_t i = 0; i < ids.size() && i < cap; i++) {
-            const std::string &id = ids[i];
-            sv_vehicle *v = &buf[i];
-            const static_info &si = info_of(s, id);
-            if (copy_id(v->id, id) != CP_OK || copy_id(v->type, si.type) != CP_OK) {
-                sv_msg(s, "vehicle or type id longer than SV_ID_MAX");
-                return CP_ERANGE;
+        const bool strings = !(flags & SV_SNAP_NO_STRINGS);
+        const bool all_pos = !(flags & SV_SNAP_BOUND_POSITIONS);
+        s->snap.clear();
+        size_t k = 0;
+        for (veh_rec *rp : s->live) {
+            veh_rec &r = *rp;
+            std::string lane = lib::Vehicle::getLaneID(r.id);
+            sv_vehicle *v = k < cap ? &buf[k] : nullptr;
+            if (lane.empty()) {
+                /* off the lanes: getIDList lists it only when parked (a teleporting
+                ** vehicle is not listed); its values are SUMO's "invalid" ones */
+                if (!(lib::Vehicle::getStopState(r.id) & 2)) {
+                    continue;
+                }
+                r.lane.clear();
+                r.lane_key = -1;
+            } else if (lane != r.lane) {
+                r.lane_key = lane_key_of(s, lane, r.id);
+                r.lane = lane;
             }
-            std::string lane = lib::Vehicle::getLaneID(id);
-            if (copy_id(v->lane, lane) != CP_OK) {
-                sv_msg(s, "lane id longer than SV_ID_MAX");
-                return CP_ERANGE;
+            s->snap.push_back(&r);
+            k++;
+            if (v == nullptr) {
+                continue; /* counted only */
             }
-            v->lane_index = lib::Vehicle::getLaneIndex(id);
-            v->lane_pos_m = lib::Vehicle::getLanePosition(id);
-            libsumo::TraCIPosition p = lib::Vehicle::getPosition(id);
-            v->x_m = p.x;
-            v->y_m = p.y;
-            v->v_mps = lib::Vehicle::getSpeed(id);
-            v->a_mps2 = lib::Vehicle::getAcceleration(id);
-            v->length_m = si.length_m;
-            if (with_leaders) {
-                leader_of(id, si.min_gap_m, look_ahead_m, v);
+            with_static(r);
+            if (strings) {
+                if (copy_id(v->id, r.id) != CP_OK || copy_id(v->type, r.type) != CP_OK) {
+                    sv_msg(s, "vehicle or type id longer than SV_ID_MAX");
+                    return CP_ERANGE;
+                }
+                if (copy_id(v->lane, lane) != CP_OK) {
+                    sv_msg(s, "lane id longer than SV_ID_MAX");
+                    return CP_ERANGE;
+                }
+            } else {
+                v->id[0] = v->type[0] = v->lane[0] = '\0';
+            }
+            v->lane_key = r.lane_key;
+            v->lane_index = r.lane_key >= 0 ? s->lane_index[(size_t)r.lane_key]
+                                            : lib::Vehicle::getLaneIndex(r.id);
+            v->user = r.user;
+            v->lane_pos_m = lib::Vehicle::getLanePosition(r.id);
+            if (all_pos || r.want_pos) {
+                libsumo::TraCIPosition p = lib::Vehicle::getPosition(r.id);
+                v->x_m = p.x;
+                v->y_m = p.y;
+                v->has_pos = 1;
+            } else {
+                v->x_m = v->y_m = NAN;
+                v->has_pos = 0;
+            }
+            v->v_mps = lib::Vehicle::getSpeed(r.id);
+            if (r.lane_key < 0) {
+                /* parked: off the lanes, the step does not update it; ask SUMO, and after */
+                v->a_mps2 = lib::Vehicle::getAcceleration(r.id);
+                r.snap_step = -2;
+            } else if (r.snap_step == s->steps - 1) {
+                /* SUMO's getAcceleration is MSVehicle::myAcceleration, which the step sets
+                ** to SPEED2ACCEL(v_new - v_old) = (v_new - v_old) / TS (updateState;
+                ** v_new = max(vNext, 0) is the new speed): the same double from the speed
+                ** we read before the step, and one libsumo call less. A vehicle seen for
+                ** the first time, or not at the previous step, asks SUMO. */
+                v->a_mps2 = (v->v_mps - r.snap_v) / s->ts;
+            } else if (r.snap_step == s->steps) {
+                v->a_mps2 = r.snap_a; /* a second snapshot between the same steps */
+            } else {
+                v->a_mps2 = lib::Vehicle::getAcceleration(r.id);
+            }
+            r.snap_step = r.snap_step == -2 ? -1 : s->steps;
+            r.snap_v = v->v_mps;
+            r.snap_a = v->a_mps2;
+            v->length_m = r.length_m;
+            if (flags & SV_SNAP_LEADERS) {
+                leader_of(s, r.id, r.min_gap_m, look_ahead_m, v, strings);
             } else {
                 v->has_leader = 0;
                 v->leader[0] = '\0';
+                v->leader_user = -1;
                 v->gap_m = INFINITY;
             }
         }
-        return ids.size() > cap ? CP_ERANGE : CP_OK;
+        *n = k;
+        return k > cap ? CP_ERANGE : CP_OK;
+    });
+}
+
+int sv_position(sv_sim *s, sv_vehicle *buf, size_t k) {
+    return sv_guard(s, [&] {
+        if (k >= s->snap.size()) {
+            sv_msg(s, "no such snapshot entry");
+            return CP_EINVAL;
+        }
+        libsumo::TraCIPosition p = lib::Vehicle::getPosition(s->snap[k]->id);
+        buf[k].x_m = p.x;
+        buf[k].y_m = p.y;
+        buf[k].has_pos = 1;
+        return CP_OK;
+    });
+}
+
+int sv_set_speed_k(sv_sim *s, size_t k, double v_mps) {
+    return sv_guard(s, [&] {
+        if (k >= s->snap.size()) {
+            sv_msg(s, "no such snapshot entry");
+            return CP_EINVAL;
+        }
+        lib::Vehicle::setSpeed(s->snap[k]->id, v_mps);
+        return CP_OK;
     });
 }
 
 int sv_departed(sv_sim *s, char (*ids)[SV_ID_MAX], size_t cap, size_t *n) {
-    return sv_guard(s, [&] { return copy_ids(lib::Simulation::getDepartedIDList(), ids, cap, n); });
+    return sv_guard(s, [&] { return copy_ids(s->departed, ids, cap, n); });
 }
 
 int sv_arrived(sv_sim *s, char (*ids)[SV_ID_MAX], size_t cap, size_t *n) {
-    return sv_guard(s, [&] {
-        std::vector<std::string> v = lib::Simulation::getArrivedIDList();
-        for (const std::string &id : v) {
-            s->info.erase(id);
-        }
-        return copy_ids(v, ids, cap, n);
-    });
+    return sv_guard(s, [&] { return copy_ids(s->arrived, ids, cap, n); });
 }
 
 int sv_pending(sv_sim *s, char (*ids)[SV_ID_MAX], size_t cap, size_t *n) {
@@ -347,6 +529,11 @@ int sv_teleported(sv_sim *s, char (*ids)[SV_ID_MAX], size_t cap, size_t *n) {
 int sv_remove(sv_sim *s, const char *id) {
     return sv_guard(s, [&] {
         lib::Vehicle::remove(id);
+        auto it = s->recs.find(id);
+        if (it != s->recs.end()) {
+            unlive(s, it->second); /* gone now (getIDList no longer lists it either) */
+            s->snap.clear();
+        }
         return CP_OK;
     });
 }
@@ -451,7 +638,7 @@ int sv_lane_length(sv_sim *s, const char *edge, int lane_index, double *length_m
 int sv_set_type(sv_sim *s, const char *id, const char *type) {
     return sv_guard(s, [&] {
         lib::Vehicle::setType(id, type);
-        s->info.erase(id);
+        rec_of(s, id).static_ok = false;
         return CP_OK;
     });
 }
@@ -489,7 +676,7 @@ int sv_get_param(sv_sim *s, const char *id, const char *key, char *buf, size_t c
 int sv_set_length(sv_sim *s, const char *id, double length_m) {
     return sv_guard(s, [&] {
         lib::Vehicle::setLength(id, length_m);
-        s->info.erase(id);
+        rec_of(s, id).static_ok = false;
         return CP_OK;
     });
 }

@@ -34,19 +34,34 @@ typedef struct sv_sim sv_sim;
 
 /* One vehicle at the current time step. */
 typedef struct sv_vehicle {
-    char id[SV_ID_MAX];
-    char type[SV_ID_MAX];
-    char lane[SV_ID_MAX];   /* lane id, "" while not on a lane */
+    char id[SV_ID_MAX];     /* "" with SV_SNAP_NO_STRINGS */
+    char type[SV_ID_MAX];   /* "" with SV_SNAP_NO_STRINGS */
+    char lane[SV_ID_MAX];   /* lane id, "" while not on a lane (or with SV_SNAP_NO_STRINGS) */
     int lane_index;         /* 0 = rightmost */
+    int lane_key;           /* the lane as a small integer (equal keys = equal lane ids), -1
+                            ** while not on a lane */
+    int user;               /* the caller's index bound with sv_bind, -1 when unbound */
     double lane_pos_m;      /* front bumper along the lane [m] */
+    int has_pos;            /* 1 when x_m, y_m are filled (see SV_SNAP_BOUND_POSITIONS) */
     double x_m, y_m;        /* front bumper, network coordinates [m] */
     double v_mps;           /* speed [m/s] */
     double a_mps2;          /* acceleration over the last step [m/s^2] */
     double length_m;        /* vehicle length [m] */
     int has_leader;         /* 1 when a leader was found within the look-ahead */
-    char leader[SV_ID_MAX]; /* leader id, "" when none */
+    char leader[SV_ID_MAX]; /* leader id, "" when none (or with SV_SNAP_NO_STRINGS) */
+    int leader_user;        /* the leader's sv_bind index, -1 when none or unbound */
     double gap_m;           /* bumper-to-bumper gap to the leader [m], INFINITY when none */
 } sv_vehicle;
+
+/* sv_snapshot flags. */
+enum {
+    SV_SNAP_LEADERS = 1,         /* leader and gap from SUMO's getLeader for every vehicle */
+    SV_SNAP_NO_STRINGS = 2,      /* leave id, type, lane and leader "": use user, lane_key
+                                 ** and leader_user (no string copies per vehicle) */
+    SV_SNAP_BOUND_POSITIONS = 4  /* x_m, y_m only for vehicles bound with want_pos (one
+                                 ** libsumo call less for the others); sv_position fills
+                                 ** the rest on demand */
+};
 
 typedef struct sv_collision {
     char collider[SV_ID_MAX];
@@ -91,15 +106,34 @@ int sv_step(sv_sim *s);
 int sv_time(sv_sim *s, double *t_s);
 
 /* Fills buf with up to cap vehicles in the network; *n is how many there are (when *n > cap
-** the call returns CP_ERANGE and the first cap are filled). With with_leaders, each entry's
-** leader and gap come from SUMO's getLeader, bounded by look_ahead_m; without, they are left
-** empty (has_leader = 0) for the caller to fill, e.g. from a sorted snapshot and sv_leader
-** where that is not enough. */
+** the call returns CP_ERANGE and the first cap are filled). flags (SV_SNAP_*): with
+** SV_SNAP_LEADERS, each entry's leader and gap come from SUMO's getLeader, bounded by
+** look_ahead_m; without, they are left empty (has_leader = 0) for the caller to fill, e.g.
+** from a sorted snapshot and sv_leader where that is not enough. (flags 0 and 1 are the
+** earlier with_leaders = 0 and 1.)
+** The vehicles are those getIDList lists (on a lane, or parked), in the order they
+** departed, not getIDList's: the shim keeps the list from each step's departures and
+** arrivals, so a tick costs no id list and no id lookup. Static facts (type, length,
+** minGap) are read once per vehicle and again after sv_set_type / sv_set_length; the lane
+** index is read once per lane id. Per vehicle and tick: lane id, lane position, speed,
+** acceleration and (unless SV_SNAP_BOUND_POSITIONS leaves it out) position, one libsumo
+** getter each. */
 int sv_snapshot(sv_sim *s, sv_vehicle *buf, size_t cap, size_t *n, double look_ahead_m,
-                int with_leaders);
+                int flags);
+
+/* Binds vehicle `id` (added or departed, or not yet: the binding waits for it) to the
+** caller's index `user` (>= 0), reported in sv_vehicle.user and leader_user; want_pos:
+** its position is wanted in every snapshot (SV_SNAP_BOUND_POSITIONS). */
+int sv_bind(sv_sim *s, const char *id, int user, int want_pos);
+
+/* Fills x_m, y_m (has_pos = 1) of entry k of the last snapshot (buf as given to it). */
+int sv_position(sv_sim *s, sv_vehicle *buf, size_t k);
 
 /* SUMO's leader of one vehicle within look_ahead_m, with the gap convention above. */
 int sv_leader(sv_sim *s, const char *id, double look_ahead_m, sv_vehicle *v);
+
+/* Commands the speed of entry k of the last snapshot (as sv_set_speed, without the id). */
+int sv_set_speed_k(sv_sim *s, size_t k, double v_mps);
 
 /* Ids that departed (entered the network) or arrived (left it) in the last step, into a
 ** caller array of cap ids; *n as in sv_snapshot. */

@@ -358,7 +358,15 @@ int cp_cmd_run(int argc, char **argv) {
     if (pid == 0) {
         /* the handler is on_signal already (inherited), and so is the flag */
         sigprocmask(SIG_SETMASK, &prev, NULL);
-        exit(run_child(&cfg, trace, gui, partial, final_dir, config_path));
+        int crc = run_child(&cfg, trace, gui, partial, final_dir, config_path);
+#if defined(__SANITIZE_ADDRESS__)
+        exit(crc); /* LeakSanitizer checks at exit */
+#else
+        /* every output is written and closed (checked) by now: skip the exit handlers of
+        ** the 220 libraries libsumo loads, a few percent of a run's CPU (issue 17) */
+        fflush(NULL);
+        _exit(crc);
+#endif
     }
     if (pid < 0) {
         cp_rundir_remove(partial);
