@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <new>
 #include <string>
@@ -58,6 +59,7 @@ struct sv_sim {
     std::vector<std::string> departed, arrived; /* of the last step */
     std::unordered_map<std::string, int> lane_keys; /* lane id -> key */
     std::vector<int> lane_index;                     /* key -> lane index */
+    bool check;       /* CP_SHIM_CHECK=1: every snapshot also read the plain way, compared */
     long steps;       /* sv_step calls */
     double ts;        /* SUMO's step length TS [s] (Simulation::getDeltaT) */
 };
@@ -254,6 +256,8 @@ int sv_open(sv_sim **out, int argc, const char *const *argv, cp_diag *d) {
     /* vehicles already in the network (a loaded state) never "depart": take them as live */
     rc = sv_guard(s, [&] {
         s->ts = lib::Simulation::getDeltaT();
+        const char *chk = std::getenv("CP_SHIM_CHECK");
+        s->check = chk != nullptr && std::strcmp(chk, "1") == 0;
         for (const std::string &id : lib::Vehicle::getIDList()) {
             veh_rec &r = rec_of(s, id);
             r.live = true;
@@ -393,6 +397,46 @@ int sv_bind(sv_sim *s, const char *id, int user, int want_pos) {
     });
 }
 
+/* CP_SHIM_CHECK: the snapshot as the plain getters give it (getIDList, one getter per
+** value, as before issue 17), compared with what the shortcuts made of it: the same
+** vehicles, and for each the same lane, lane index, position, speed and acceleration (==
+** on the doubles). Returns "" or the first difference. */
+static std::string check_snapshot(sv_sim *s, const sv_vehicle *buf, size_t n) {
+    std::vector<std::string> ids = lib::Vehicle::getIDList();
+    if (ids.size() != n) {
+        return "getIDList lists " + std::to_string(ids.size()) + " vehicles, the shim " +
+               std::to_string(n);
+    }
+    std::unordered_map<std::string, size_t> at;
+    for (size_t k = 0; k < n && k < s->snap.size(); k++) {
+        at.emplace(s->snap[k]->id, k);
+    }
+    for (const std::string &id : ids) {
+        auto it = at.find(id);
+        if (it == at.end()) {
+            return "vehicle " + id + " is missing from the shim's list";
+        }
+        const sv_vehicle &v = buf[it->second];
+        const veh_rec &r = *s->snap[it->second];
+        bool ok = lib::Vehicle::getLaneID(id) == r.lane &&
+                  lib::Vehicle::getLaneIndex(id) == v.lane_index &&
+                  lib::Vehicle::getLanePosition(id) == v.lane_pos_m &&
+                  lib::Vehicle::getSpeed(id) == v.v_mps &&
+                  lib::Vehicle::getAcceleration(id) == v.a_mps2;
+        if (ok && v.has_pos) {
+            libsumo::TraCIPosition p = lib::Vehicle::getPosition(id);
+            ok = p.x == v.x_m && p.y == v.y_m;
+        }
+        if (!ok) {
+            char msg[256];
+            std::snprintf(msg, sizeof msg, "vehicle %s: a = %.17g (getter %.17g)", id.c_str(),
+                          v.a_mps2, lib::Vehicle::getAcceleration(id));
+            return msg;
+        }
+    }
+    return "";
+}
+
 int sv_snapshot(sv_sim *s, sv_vehicle *buf, size_t cap, size_t *n, double look_ahead_m,
                 int flags) {
     return sv_guard(s, [&] {
@@ -479,6 +523,13 @@ int sv_snapshot(sv_sim *s, sv_vehicle *buf, size_t cap, size_t *n, double look_a
             }
         }
         *n = k;
+        if (s->check && k <= cap) {
+            std::string why = check_snapshot(s, buf, k);
+            if (!why.empty()) {
+                sv_msg(s, ("CP_SHIM_CHECK: " + why).c_str());
+                return CP_ESUMO;
+            }
+        }
         return k > cap ? CP_ERANGE : CP_OK;
     });
 }

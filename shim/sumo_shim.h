@@ -117,7 +117,9 @@ int sv_time(sv_sim *s, double *t_s);
 ** minGap) are read once per vehicle and again after sv_set_type / sv_set_length; the lane
 ** index is read once per lane id. Per vehicle and tick: lane id, lane position, speed,
 ** acceleration and (unless SV_SNAP_BOUND_POSITIONS leaves it out) position, one libsumo
-** getter each. */
+** getter each. With the environment variable CP_SHIM_CHECK=1 (tests) every snapshot is
+** also read the plain way (getIDList, one getter per value) and compared: a difference is
+** CP_ESUMO with the first one in sv_errmsg(). */
 int sv_snapshot(sv_sim *s, sv_vehicle *buf, size_t cap, size_t *n, double look_ahead_m,
                 int flags);
 
