@@ -4,7 +4,8 @@ plain Python libsumo loop driven by the controller), against `cavplatoon run` (i
 - On the default corridor shortened to 60 s it gives the same summary.json as `cavplatoon
   run` of the same configuration and seed (every value but the wall time, exactly), and the
   same vehicles.csv, svis_events.csv, lc_blocked.csv and fcd.xml body; through TraCI
-  (--traci, vehicle subscriptions) too, on 20 s.
+  (--traci, vehicle subscriptions) too, on 20 s; and on configs/lanechange/join.ini, where a
+  CAVu-LC vehicle changes lanes.
 (Its arguments, errors and --compare failing: tests/ttest_python_example.py.)
 """
 import json
@@ -20,6 +21,7 @@ CLI = os.environ.get("CAVPLATOON", os.path.join(BUILD, "cavplatoon"))
 PY = "/usr/bin/python3"
 EXAMPLE = os.path.join(SRC, "tools", "examples", "python_loop.py")
 DEFAULT = os.path.join(SRC, "configs", "default.ini")
+JOIN = os.path.join(SRC, "configs", "lanechange", "join.ini")
 LIB = os.path.join(BUILD, "libcavplatoon.so")
 
 
@@ -51,14 +53,14 @@ def leaves(j, prefix=""):
 
 
 class Example(unittest.TestCase):
-    def run_pair(self, duration, traci=False):
+    def run_pair(self, duration, traci=False, config=DEFAULT):
         d = tempfile.mkdtemp(prefix="ttest_pybind_")
-        sets = ["--set", "run.duration_s=%g" % duration]
+        sets = ["--set", "run.duration_s=%g" % duration] if duration else []
         c_out, py_out = os.path.join(d, "c"), os.path.join(d, "py")
-        subprocess.run([CLI, "run", DEFAULT] + sets + ["--out", c_out], check=True,
+        subprocess.run([CLI, "run", config] + sets + ["--out", c_out], check=True,
                        env=env(), capture_output=True)
-        cmd = [PY, EXAMPLE, DEFAULT] + sets + ["--out", py_out, "--compare",
-                                               os.path.join(c_out, "summary.json")]
+        cmd = [PY, EXAMPLE, config] + sets + ["--out", py_out, "--compare",
+                                              os.path.join(c_out, "summary.json")]
         p = subprocess.run(cmd + (["--traci"] if traci else []), env=env(),
                            capture_output=True, text=True)
         return d, c_out, py_out, p
@@ -90,6 +92,15 @@ class Example(unittest.TestCase):
     def test_libsumo_loop_equals_cavplatoon_run(self):
         d, c_out, py_out, p = self.run_pair(60)
         self.check_same(c_out, py_out, p)
+        subprocess.run(["rm", "-rf", d])
+
+    def test_lane_changes_equal_cavplatoon_run(self):
+        """configs/lanechange/join.ini (90 s): a CAVu-LC vehicle changes lanes to join a
+        platoon (the lane-change commands, lc_blocked.csv), through libsumo."""
+        d, c_out, py_out, p = self.run_pair(None, config=JOIN)
+        self.check_same(c_out, py_out, p)
+        with open(os.path.join(py_out, "summary.json")) as f:
+            self.assertGreater(json.load(f)["lane_changes"]["total"], 0)
         subprocess.run(["rm", "-rf", d])
 
     def test_traci_loop_equals_cavplatoon_run(self):
