@@ -1,8 +1,8 @@
 """ttest_mode_colours: one colour per mode in sumo-gui, plot-fcd and replay (issue 18 item 3).
 
 The C table src/mode_colours.h (cp_mode_rgb and cp_mode_label, indexed by cp_ctrl of
-src/modes.h, then CP_COLOUR_CHV) is what src/sim.c gives each vehicle in sumo-gui and what
-its legend shows; tools/cp_fcd.py MODE_RGB / MODE_LABEL is what plot-fcd and replay draw.
+src/modes.h, then CP_COLOUR_CHV) is what the controller (src/ctl.c) gives each vehicle in
+sumo-gui and what its legend shows; tools/cp_fcd.py MODE_RGB / MODE_LABEL is what plot-fcd and replay draw.
 Read here from the sources (not from either program's output): the C rows, in the order of
 cp_ctrl's names (cp_fcd.CTRL_NAMES, itself checked against src/modes.h), then CHV, must be
 the Python values; plot-fcd's STYLE and replay's MODE_COLOURS must be made from them; and
@@ -68,8 +68,8 @@ def main():
         check(plot.STYLE[k][0] == want and replay.MODE_COLOURS[k] == want,
               "%s is %s in plot-fcd (%s) and replay (%s)"
               % (k, want, plot.STYLE[k][0], replay.MODE_COLOURS[k]))
-    sim = open(os.path.join(SRC, "src", "sim.c")).read()
-    check("cp_mode_rgb[" in sim, "src/sim.c colours vehicles from cp_mode_rgb")
+    ctl = open(os.path.join(SRC, "src", "ctl.c")).read()
+    check("cp_mode_rgb[" in ctl, "src/ctl.c (the controller) colours vehicles from cp_mode_rgb")
     print("%d failure(s)" % len(failures))
     return 1 if failures else 0
 
