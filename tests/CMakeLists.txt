@@ -36,8 +36,6 @@ foreach(script ${CP_TOOL_TESTS})
   set_tests_properties(${name} PROPERTIES LABELS tools TIMEOUT 900
     ENVIRONMENT "CP_SOURCE_DIR=${CMAKE_SOURCE_DIR};CP_BUILD_DIR=${CMAKE_BINARY_DIR};CAVPLATOON=$<TARGET_FILE:cavplatoon>;SUMO_HOME=/usr/share/sumo;PYTHON=/usr/bin/python3")
 endforeach()
-# starts its own sshd, as root: exit 77 (not root, or openssh-server missing) is a skip
-set_tests_properties(ttest_sweep_ssh PROPERTIES SKIP_RETURN_CODE 77)
 
 # The C layout of cavplatoon.h's structures, flags and enums (tests/api_layout.c) that
 # ttest_python_binding compares with the Python binding's ctypes declarations.

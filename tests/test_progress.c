@@ -116,9 +116,7 @@ static void test_format(void **state) {
 static void test_write_failure_stops(void **state) {
     (void)state;
     FILE *f = fopen("/dev/full", "w");
-    if (f == NULL) {
-        skip();
-    }
+    assert_non_null(f); /* Linux always has /dev/full: a failure, never a skip */
     fake_clock c = {0};
     cp_progress p;
     cp_progress_init(&p, f, 100.0, fake_now, &c);

@@ -13,7 +13,8 @@ run's cell by cell (wall-clock columns aside). Then:
     before any run: exit 2, one line naming the host and the file;
   - an unreachable host and a local ':' sshlogin: exit 2, one line.
 The sshd processes are stopped at the end. Not root, or sshd/ssh/rsync/unshare missing: the
-test is skipped with exit 77 (ctest SKIP_RETURN_CODE) and says why.
+test fails (exit 1) and says why; it never skips (CI runs as root with the packages of
+tools/debian-packages.txt).
 """
 import os
 import shutil
@@ -32,11 +33,10 @@ PY = "/usr/bin/python3"
 SWEEP = os.path.join(SRC, "tools", "sweep")
 DIFF = os.path.join(SRC, "tools", "sweep-diff")
 SSHD = "/usr/sbin/sshd"
-SKIP = 77
 HOSTS = ["127.0.0.1", "127.0.0.2"]
 
 
-def why_skip():
+def why_cannot_run():
     if os.geteuid() != 0:
         return "not root (the test starts its own sshd and logs in as root)"
     for tool in (SSHD, "ssh", "ssh-keygen", "rsync", "unshare", "mount"):
@@ -264,8 +264,8 @@ class SweepSshTest(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    reason = why_skip()
+    reason = why_cannot_run()
     if reason:
-        print("ttest_sweep_ssh: SKIP: %s" % reason)
-        sys.exit(SKIP)
+        print("ttest_sweep_ssh: FAIL: cannot run: %s" % reason)
+        sys.exit(1)
     unittest.main(verbosity=2)
