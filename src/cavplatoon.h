@@ -58,9 +58,7 @@ extern "C" {
 /* The API's version: bumped with every incompatible change (also the SONAME's major). */
 #define CAVPLATOON_API_VERSION 1
 
-/* Status codes: the same values as cavplatoon's own cp_err.h (which defines the same list;
-** whichever header comes first defines it). */
-#ifndef CP_STATUS_LIST
+/* Status codes: the one list; cavplatoon's own cp_err.h takes it from here. */
 #define CP_STATUS_LIST(X)                                                         \
     X(CP_OK, 0, "ok")                                                             \
     X(CP_ERR, -1, "error")                                                        \
@@ -79,7 +77,6 @@ typedef enum cp_status {
     CP_STATUS_LIST(CP_STATUS_ENUM)
 #undef CP_STATUS_ENUM
 } cp_status;
-#endif
 
 /* Every id (vehicle, lane, vType, route) fits in CP_ID_MAX bytes with its NUL. */
 #define CP_ID_MAX 64

@@ -11,30 +11,12 @@
 
 #include <stddef.h>
 
+/* The status codes (CP_STATUS_LIST, cp_status) are the public API's: one list, in
+** cavplatoon.h. */
+#include "cavplatoon.h"
+
 #ifdef __cplusplus
 extern "C" {
-#endif
-
-/* The same list as the public cavplatoon.h: whichever of the two comes first defines it. */
-#ifndef CP_STATUS_LIST
-#define CP_STATUS_LIST(X)                                                         \
-    X(CP_OK, 0, "ok")                                                             \
-    X(CP_ERR, -1, "error")                                                        \
-    X(CP_EINVAL, -2, "invalid argument")                                          \
-    X(CP_ENOMEM, -3, "out of memory")                                             \
-    X(CP_ENOTFOUND, -4, "not found")                                              \
-    X(CP_ESTATE, -5, "wrong state")                                               \
-    X(CP_ESUMO, -6, "SUMO error")                                                 \
-    X(CP_ESUMO_FATAL, -7, "fatal SUMO error")                                     \
-    X(CP_EIO, -8, "input/output error")                                           \
-    X(CP_ERANGE, -9, "buffer too small")                                          \
-    X(CP_EINTR, -10, "interrupted")
-
-typedef enum cp_status {
-#define CP_STATUS_ENUM(name, value, text) name = value,
-    CP_STATUS_LIST(CP_STATUS_ENUM)
-#undef CP_STATUS_ENUM
-} cp_status;
 #endif
 
 /* Returns a static, human-readable name for a status code. Never NULL. */

@@ -76,7 +76,7 @@ class Cmd:
     OWN_LANE_CHANGES = 1 << 10  # lane-change mode 1621, right after TAKE_CONTROL
 
 
-# Status codes (cp_err.h / cavplatoon.h CP_STATUS_LIST).
+# Status codes (cavplatoon.h CP_STATUS_LIST).
 OK, ERR, EINVAL, ENOMEM, ENOTFOUND, ESTATE, ESUMO, ESUMO_FATAL, EIO, ERANGE, EINTR = (
     0, -1, -2, -3, -4, -5, -6, -7, -8, -9, -10)
 
