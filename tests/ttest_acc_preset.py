@@ -16,30 +16,19 @@ Checks (about 10-20 s: the per-setting fits on the eleven files):
 import glob
 import json
 import os
-import subprocess
 import sys
 
-SRC = os.environ.get("CP_SOURCE_DIR",
-                     os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-BUILD = os.environ.get("CP_BUILD_DIR", os.path.join(SRC, "build"))
-CLI = os.environ.get("CAVPLATOON", os.path.join(BUILD, "cavplatoon"))
+import cp_ttest
+from cp_ttest import CLI, SRC, check
+
 DATA = os.path.join(SRC, "data", "openacc-zalazone")
 FIT = os.path.join(DATA, "openacc-fit.json")
 KEYS = (("acc", "kp_per_s2"), ("acc", "kd_per_s"), ("acc", "th_s"),
         ("powertrain", "tau_s"), ("powertrain", "td_s"))
 
-failures = []
-
-
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what, flush=True)
-    if not cond:
-        failures.append(what)
-
 
 def run(args):
-    print("+ cavplatoon " + " ".join(args), flush=True)
-    return subprocess.run([CLI] + args, text=True, capture_output=True, check=False)
+    return cp_ttest.run([CLI] + args)
 
 
 def resolved(sets):
@@ -94,11 +83,7 @@ def main():
     r = run(["config", "--set", "acc.preset=fast"])
     check(r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1
           and "preset" in r.stderr, "a bad preset: exit 2, one line")
-    if failures:
-        print("%d check(s) failed" % len(failures))
-        return 1
-    print("all checks passed")
-    return 0
+    return cp_ttest.summary()
 
 
 if __name__ == "__main__":

@@ -20,7 +20,6 @@ gz every step, gz every 1 s, xml every 0.5 s. Checked:
   - tools/field-profiles reads a field run's gz and refuses a sampled one (exit 2).
 """
 
-import gzip
 import json
 import math
 import os
@@ -32,41 +31,18 @@ import sys
 import tempfile
 import time
 
-SRC = os.environ.get("CP_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-BUILD = os.environ.get("CP_BUILD_DIR", os.path.join(SRC, "build"))
-CLI = os.environ.get("CAVPLATOON", os.path.join(BUILD, "cavplatoon"))
-PY = "/usr/bin/python3"
-sys.path.insert(0, os.path.join(SRC, "tools"))
+import cp_ttest
+from cp_ttest import CLI, PY, SRC, check, failures, fcd_body, run
+
 import cp_fcd  # noqa: E402
 
 import numpy as np  # noqa: E402
-
-failures = []
-
-
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what, flush=True)
-    if not cond:
-        failures.append(what)
-
-
-def run(cmd, **kw):
-    print("+ " + " ".join(cmd), flush=True)
-    return subprocess.run(cmd, check=False, text=True, capture_output=True, **kw)
-
-
-def body(path):
-    """The bytes from <fcd-export on (SUMO's header holds the date)."""
-    op = gzip.open if path.endswith(".gz") else open
-    with op(path, "rb") as f:
-        data = f.read()
-    return data[data.index(b"<fcd-export"):]
 
 
 def steps(path):
     """{time string: [lines]} of a FCD file, in file order."""
     out, cur = {}, None
-    for line in body(path).split(b"\n"):
+    for line in fcd_body(path).split(b"\n"):
         m = re.match(rb'\s*<timestep time="([^"]+)"', line)
         if m:
             cur = m.group(1).decode()
@@ -103,7 +79,7 @@ def main():
                 magic = f.read(2)
             check((magic == b"\x1f\x8b") == (fmt == "gz"),
                   "%s: gzip magic bytes %s" % (name, "present" if fmt == "gz" else "absent"))
-        check(body(files["gz"]) == body(files["xml"]),
+        check(fcd_body(files["gz"]) == fcd_body(files["xml"]),
               "gz: the decompressed body is the xml body byte for byte")
         print("sizes: xml %d, gz %d, gz1 %d, xml05 %d bytes" %
               tuple(os.path.getsize(files[n]) for n in ("xml", "gz", "gz1", "xml05")))
@@ -194,7 +170,7 @@ def main():
                 summ = json.load(f)
             want = math.ceil(summ["steps"] / 5)
             check(summ["status"] == "interrupted" and len(s) == want and
-                  body(os.path.join(out, "fcd.xml.gz")).rstrip().endswith(b"</fcd-export>"),
+                  fcd_body(os.path.join(out, "fcd.xml.gz")).rstrip().endswith(b"</fcd-export>"),
                   "SIGTERM: the gz is whole, %d timesteps of 0.5 s for the run's %d steps"
                   % (len(s), summ["steps"]))
 
@@ -222,11 +198,7 @@ def main():
                       "field-profiles refuses a sampled FCD, exit 2 (%s)" % r.stderr.strip())
     finally:
         shutil.rmtree(w, ignore_errors=True)
-    if failures:
-        print("%d check(s) failed" % len(failures))
-        return 1
-    print("fcd formats: ok")
-    return 0
+    return cp_ttest.summary("fcd formats: ok")
 
 
 if __name__ == "__main__":

@@ -2,9 +2,10 @@
 lowest minimum speed, summed collisions, runs not ok left out and counted, only the cells
 both sweeps have, and exit 2 with one line for a folder without results."""
 import os
-import sqlite3
 import subprocess
 import tempfile
+
+import cp_ttest
 
 src = os.environ["CP_SOURCE_DIR"]
 tool = os.path.join(src, "tools", "sweep-compare")
@@ -14,12 +15,7 @@ COLS = ["run_id", "functionality", "cv_share", "status", "cav_platooning_utiliza
 
 
 def db(d, rows):
-    os.makedirs(d)
-    c = sqlite3.connect(os.path.join(d, "results.sqlite"))
-    c.execute("create table runs (%s)" % ", ".join(COLS))
-    c.executemany("insert into runs values (%s)" % ",".join("?" * len(COLS)), rows)
-    c.commit()
-    c.close()
+    cp_ttest.write_runs(d, COLS, rows)
 
 
 with tempfile.TemporaryDirectory() as w:

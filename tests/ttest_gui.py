@@ -25,22 +25,14 @@ import subprocess
 import sys
 import time
 
-SRC = os.environ.get("CP_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-BUILD = os.environ.get("CP_BUILD_DIR", os.path.join(SRC, "build"))
-CLI = os.environ.get("CAVPLATOON", os.path.join(BUILD, "cavplatoon"))
+import cp_ttest
+from cp_ttest import BUILD, CLI, SRC, check, failures
+
 WORK = os.path.join(BUILD, "ttest_gui")
 CONFIG = os.path.join(SRC, "configs", "default.ini")
 DURATION_S = 20
 STEP_S = 0.1
 RUN_TIMEOUT_S = 80
-
-failures = []
-
-
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what, flush=True)
-    if not cond:
-        failures.append(what)
 
 
 def gui_cmd(out_dir):
@@ -195,12 +187,10 @@ def main():
     check(os.path.isfile(CLI), "the CLI is built: %s" % CLI)
     if failures:
         return 1
-    shutil.rmtree(WORK, ignore_errors=True)
-    os.makedirs(WORK)
+    cp_ttest.fresh_dir(os.path.basename(WORK))
     no_display()
     with_display()
-    print("%d failure(s)" % len(failures))
-    return 1 if failures else 0
+    return cp_ttest.summary()
 
 
 if __name__ == "__main__":

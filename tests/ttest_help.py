@@ -15,10 +15,9 @@ import subprocess
 import tempfile
 import unittest
 
-SRC = os.environ.get("CP_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.abspath(
-    __file__))))
+from cp_ttest import CLI, SRC
+
 TOOLS = os.path.join(SRC, "tools")
-CLI = os.environ.get("CAVPLATOON", os.path.join(SRC, "build", "cavplatoon"))
 LONG_OPT = re.compile(r"(?<![\w-])--[a-z][a-z0-9-]*")
 
 

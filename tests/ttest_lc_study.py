@@ -4,9 +4,10 @@ column filter (LABEL=DIR:COLUMN=VALUE), runs not ok left out and counted, the fi
 table written; exit 2 with one line for a folder without results or a filter that keeps
 nothing."""
 import os
-import sqlite3
 import subprocess
 import tempfile
+
+import cp_ttest
 
 src = os.environ["CP_SOURCE_DIR"]
 tool = os.path.join(src, "tools", "lc-study")
@@ -17,12 +18,7 @@ COLS = ["run_id", "cv_share", "status", "lc_strategy", "cav_platooning_utilizati
 
 
 def db(d, rows, cols=COLS):
-    os.makedirs(d)
-    c = sqlite3.connect(os.path.join(d, "results.sqlite"))
-    c.execute("create table runs (%s)" % ", ".join(cols))
-    c.executemany("insert into runs values (%s)" % ",".join("?" * len(cols)), rows)
-    c.commit()
-    c.close()
+    cp_ttest.write_runs(d, cols, rows)
 
 
 with tempfile.TemporaryDirectory() as w:

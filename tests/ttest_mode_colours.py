@@ -9,32 +9,14 @@ the Python values; plot-fcd's STYLE and replay's MODE_COLOURS must be made from 
 the six colours must differ from each other.
 """
 
-import importlib.machinery
-import importlib.util
 import os
 import re
 import sys
 
-SRC = os.environ.get("CP_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-sys.path.insert(0, os.path.join(SRC, "tools"))
+import cp_ttest
+from cp_ttest import SRC, check, load_tool
+
 import cp_fcd  # noqa: E402
-
-failures = []
-
-
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what, flush=True)
-    if not cond:
-        failures.append(what)
-
-
-def load_tool(name):
-    path = os.path.join(SRC, "tools", name)
-    loader = importlib.machinery.SourceFileLoader(name.replace("-", "_"), path)
-    spec = importlib.util.spec_from_loader(loader.name, loader)
-    mod = importlib.util.module_from_spec(spec)
-    loader.exec_module(mod)
-    return mod
 
 
 def main():
@@ -70,8 +52,7 @@ def main():
               % (k, want, plot.STYLE[k][0], replay.MODE_COLOURS[k]))
     ctl = open(os.path.join(SRC, "src", "ctl.c")).read()
     check("cp_mode_rgb[" in ctl, "src/ctl.c (the controller) colours vehicles from cp_mode_rgb")
-    print("%d failure(s)" % len(failures))
-    return 1 if failures else 0
+    return cp_ttest.summary()
 
 
 if __name__ == "__main__":

@@ -38,32 +38,20 @@ import json
 import os
 import re
 import shutil
-import subprocess
 import sys
 import xml.etree.ElementTree as ET
 
 import numpy as np
 
-SRC = os.environ.get("CP_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-BUILD = os.environ.get("CP_BUILD_DIR", os.path.join(SRC, "build"))
-CLI = os.environ.get("CAVPLATOON", os.path.join(BUILD, "cavplatoon"))
+import cp_ttest
+from cp_ttest import BUILD, CLI, PY, SRC, check, failures
+
 WORK = os.path.join(BUILD, "ttest_multiedge")
-PY = "/usr/bin/python3"
-sys.path.insert(0, os.path.join(SRC, "tools"))
 import cp_fcd  # noqa: E402
-
-failures = []
-
-
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what, flush=True)
-    if not cond:
-        failures.append(what)
 
 
 def run(cmd, **kw):
-    env = dict(os.environ, SUMO_HOME=os.environ.get("SUMO_HOME", "/usr/share/sumo"))
-    return subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=300, **kw)
+    return cp_ttest.run(cmd, timeout=300, **kw)
 
 
 def build_lane_drop():
@@ -157,23 +145,10 @@ def browser_check(page):
     fails on any page error or unknown id) at t = 30 s following v01: the edge-drawing code
     runs only on such pages. npm ci of tests/browser into its own folder of the build (not
     ttest_replay's: ctest runs tests in parallel)."""
-    deps = os.path.join(BUILD, "browser-deps-multiedge")
-    os.makedirs(deps, exist_ok=True)
-    lock = os.path.join(SRC, "tests", "browser", "package-lock.json")
-    if not (os.path.isfile(os.path.join(deps, "package-lock.json"))
-            and open(lock).read() == open(os.path.join(deps, "package-lock.json")).read()
-            and os.path.isdir(os.path.join(deps, "node_modules", "playwright-core"))):
-        for name in ("package.json", "package-lock.json"):
-            shutil.copy(os.path.join(SRC, "tests", "browser", name), deps)
-        r = subprocess.run(["npm", "ci", "--ignore-scripts", "--no-audit", "--no-fund"],
-                           cwd=deps, capture_output=True, text=True, timeout=300,
-                           env=dict(os.environ, PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD="1"))
-        check(r.returncode == 0, "npm ci installs playwright-core: %s" % r.stderr[-300:])
+    deps = cp_ttest.browser_deps("browser-deps-multiedge")
     shot = os.path.join(WORK, "lanedrop_replay.png")
-    r = subprocess.run(["node", os.path.join(SRC, "tests", "browser", "replay_shot.js"), page,
-                        shot, os.path.join(WORK, "profile"), "30", "v01", "v02", "400"],
-                       capture_output=True, text=True, timeout=120,
-                       env=dict(os.environ, NODE_PATH=os.path.join(deps, "node_modules")))
+    r = cp_ttest.browser("replay_shot.js", [page, shot, os.path.join(WORK, "profile"), "30",
+                                            "v01", "v02", "400"], deps)
     check(r.returncode == 0, "the page runs in chromium without error: %s" % r.stderr[-500:])
     if r.returncode == 0:
         drawn = json.loads(r.stdout.strip().splitlines()[-1])
@@ -344,14 +319,12 @@ def main():
     check(os.path.isfile("/usr/bin/chromium"), "Debian chromium is installed")
     if failures:
         return 1
-    shutil.rmtree(WORK, ignore_errors=True)
-    os.makedirs(WORK)
+    cp_ttest.fresh_dir(os.path.basename(WORK))
     lane_drop()
     site()
     example()
     corridor()
-    print("%d failure(s)" % len(failures))
-    return 1 if failures else 0
+    return cp_ttest.summary()
 
 
 if __name__ == "__main__":

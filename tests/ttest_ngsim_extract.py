@@ -9,22 +9,16 @@ import csv
 import gzip
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 
-SRC = os.environ.get("CP_SOURCE_DIR", os.path.join(os.path.dirname(__file__), ".."))
+import cp_ttest
+from cp_ttest import PY, SRC, check
+
 TOOL = os.path.join(SRC, "tools", "ngsim-extract")
 DATA = os.path.join(SRC, "sumo_scenarios", "us101", "data")
 RAW = os.path.join(DATA, "ngsim", "trajectories-0750am-first65535rows.csv.gz")
 FT = 0.3048
-FAILURES = []
-
-
-def check(cond, what):
-    if not cond:
-        FAILURES.append(what)
-        print("FAIL:", what)
 
 
 def close(err):
@@ -37,8 +31,7 @@ def close(err):
 
 
 def run(*args):
-    return subprocess.run(["/usr/bin/python3", TOOL] + list(args), capture_output=True,
-                          text=True, timeout=120)
+    return cp_ttest.run([PY, TOOL] + list(args), timeout=120)
 
 
 def raw_vehicles():
@@ -209,11 +202,7 @@ def main():
     finally:
         shutil.rmtree(tmp)
 
-    if FAILURES:
-        print("%d check(s) failed" % len(FAILURES))
-        return 1
-    print("all checks passed")
-    return 0
+    return cp_ttest.summary()
 
 
 if __name__ == "__main__":

@@ -16,21 +16,17 @@ included), when a file of a run folder is not in the files table, or when a tabl
 check here.
 """
 import csv
-import importlib.machinery
-import importlib.util
 import json
 import os
 import re
 import subprocess
-import sys
 import tempfile
 import unittest
 
-SRC = os.environ.get("CP_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.abspath(
-    __file__))))
-CLI = os.environ.get("CAVPLATOON", os.path.join(SRC, "build", "cavplatoon"))
+import cp_ttest
+from cp_ttest import CLI, PY, SRC
+
 DOC = os.path.join(SRC, "docs", "OUTPUTS.md")
-PY = "/usr/bin/python3"
 HARD = os.path.join(SRC, "sumo_scenarios", "platoon", "profiles-hard")
 STRING = os.path.join(SRC, "configs", "platoon", "string.ini")
 DEFAULT = os.path.join(SRC, "configs", "default.ini")
@@ -256,12 +252,7 @@ class OutputsDoc(unittest.TestCase):
             self.check_csv("`ngsim-extract`: `%s`" % name, os.path.join(data, name))
 
     def test_sweep_columns(self):
-        loader = importlib.machinery.SourceFileLoader("cp_sweep_tool",
-                                                      os.path.join(SRC, "tools", "sweep"))
-        spec = importlib.util.spec_from_loader("cp_sweep_tool", loader)
-        sweep = importlib.util.module_from_spec(spec)
-        sys.path.insert(0, os.path.join(SRC, "tools"))
-        loader.exec_module(sweep)
+        sweep = cp_ttest.load_tool("sweep", "cp_sweep_tool")
         title = "`sweep`: `DIR/results.csv` (and table `runs` of `DIR/results.sqlite`)"
         self.assertEqual([n for n, _, _ in self.table(title)], sweep.OWN_COLUMNS)
         # the flattening rule as OUTPUTS.md states it, against the sweep's own code

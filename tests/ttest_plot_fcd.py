@@ -15,25 +15,15 @@
 
 import math
 import os
-import shutil
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
 
-SRC = os.environ.get("CP_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-BUILD = os.environ.get("CP_BUILD_DIR", os.path.join(SRC, "build"))
-CLI = os.environ.get("CAVPLATOON", os.path.join(BUILD, "cavplatoon"))
+import cp_ttest
+from cp_ttest import BUILD, CLI, SRC, check
+
 WORK = os.path.join(BUILD, "ttest_plot_fcd")
-sys.path.insert(0, os.path.join(SRC, "tools"))
 import cp_fcd  # noqa: E402
-
-failures = []
-
-
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what, flush=True)
-    if not cond:
-        failures.append(what)
 
 
 def near(a, b, tol=1e-9):
@@ -151,9 +141,8 @@ def rows_of(f):
 
 
 def plot(args):
-    cmd = [sys.executable, os.path.join(SRC, "tools", "plot-fcd")] + args
-    print("+ " + " ".join(cmd), flush=True)
-    return subprocess.run(cmd, text=True, capture_output=True, timeout=120)
+    return cp_ttest.run([sys.executable, os.path.join(SRC, "tools", "plot-fcd")] + args,
+                        timeout=120)
 
 
 def is_png(path, min_bytes):
@@ -162,8 +151,7 @@ def is_png(path, min_bytes):
 
 
 def main():
-    shutil.rmtree(WORK, ignore_errors=True)
-    os.makedirs(WORK)
+    cp_ttest.fresh_dir(os.path.basename(WORK))
     # 1. Hand-written FCD.
     for weird in (False, True):
         d = os.path.join(WORK, "synthetic_weird" if weird else "synthetic")
@@ -228,8 +216,7 @@ def main():
     os.makedirs(empty)
     r = plot([empty])
     check(r.returncode == 1 and "fcd.xml" in r.stderr, "a folder without fcd.xml exits 1")
-    print("%d failure(s)" % len(failures))
-    return 1 if failures else 0
+    return cp_ttest.summary()
 
 
 if __name__ == "__main__":

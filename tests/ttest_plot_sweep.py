@@ -5,8 +5,6 @@ all_metrics.png and svis_comparison.png, valid PNG files; (2) the mean and the 1
 of the series match values computed by hand; (3) a database without metric columns falls
 back to the summary columns with a message, and a missing database is an error (exit 2).
 """
-import importlib.machinery
-import importlib.util
 import os
 import shutil
 import sqlite3
@@ -14,20 +12,11 @@ import subprocess
 import tempfile
 import unittest
 
-SRC = os.environ.get("CP_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.abspath(
-    __file__))))
-CLI = os.environ.get("CAVPLATOON", os.path.join(SRC, "build", "cavplatoon"))
+import cp_ttest
+from cp_ttest import CLI, PY, SRC
+
 PLOT = os.path.join(SRC, "tools", "plot-sweep")
-PY = "/usr/bin/python3"
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
-
-
-def load_tool():
-    loader = importlib.machinery.SourceFileLoader("plot_sweep", PLOT)
-    spec = importlib.util.spec_from_loader("plot_sweep", loader)
-    mod = importlib.util.module_from_spec(spec)
-    loader.exec_module(mod)
-    return mod
 
 
 def is_png(path):
@@ -52,10 +41,8 @@ class PlotSweepTest(unittest.TestCase):
                     "seeds = 2\nsvis.mode = svis, perfect\n[set]\nrun.duration_s = 20\n"
                     "run.fcd = false\n" % rel)
         out = os.path.join(self.tmp, "out")
-        env = dict(os.environ, CAVPLATOON=CLI)
-        env.setdefault("SUMO_HOME", "/usr/share/sumo")
         p = subprocess.run([PY, os.path.join(SRC, "tools", "sweep"), sf, "-j", "2", "--out",
-                            out], env=env, capture_output=True, text=True, timeout=80)
+                            out], env=cp_ttest.env(), capture_output=True, text=True, timeout=80)
         self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
         p = subprocess.run([PY, PLOT, out], capture_output=True, text=True, timeout=80)
         self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
@@ -64,7 +51,7 @@ class PlotSweepTest(unittest.TestCase):
         self.assertNotIn("summary columns instead", p.stdout)
 
     def test_band_and_mean(self):
-        mod = load_tool()
+        mod = cp_ttest.load_tool("plot-sweep")
         rows = [{"functionality": "CAV", "cv_share": 0.2, "cav_x": v}
                 for v in (5, 1, 4, 2, 3)]
         rows.append({"functionality": "CAV", "cv_share": 0.4, "cav_x": None})

@@ -19,24 +19,14 @@ import sys
 import tempfile
 import unittest
 
-SRC = os.environ.get("CP_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.abspath(
-    __file__))))
-BUILD = os.environ.get("CP_BUILD_DIR", os.path.join(SRC, "build"))
-CLI = os.environ.get("CAVPLATOON", os.path.join(BUILD, "cavplatoon"))
-PY = "/usr/bin/python3"
+from cp_ttest import BUILD, LIB, PY, SRC
+
 EXAMPLE = os.path.join(SRC, "tools", "examples", "python_loop.py")
 DEFAULT = os.path.join(SRC, "configs", "default.ini")
-LIB = os.path.join(BUILD, "libcavplatoon.so")
 
 os.environ.setdefault("CAVPLATOON_LIB", LIB)
 sys.path.insert(0, os.path.join(SRC, "tools", "python"))
 import cavplatoon  # noqa: E402
-
-
-def env():
-    e = dict(os.environ, CAVPLATOON_LIB=LIB)
-    e.setdefault("SUMO_HOME", "/usr/share/sumo")
-    return e
 
 
 class Layout(unittest.TestCase):

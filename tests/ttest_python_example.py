@@ -12,20 +12,10 @@ import subprocess
 import tempfile
 import unittest
 
-SRC = os.environ.get("CP_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.abspath(
-    __file__))))
-BUILD = os.environ.get("CP_BUILD_DIR", os.path.join(SRC, "build"))
-CLI = os.environ.get("CAVPLATOON", os.path.join(BUILD, "cavplatoon"))
-PY = "/usr/bin/python3"
+from cp_ttest import CLI, PY, SRC, lib_env as env
+
 EXAMPLE = os.path.join(SRC, "tools", "examples", "python_loop.py")
 DEFAULT = os.path.join(SRC, "configs", "default.ini")
-LIB = os.path.join(BUILD, "libcavplatoon.so")
-
-
-def env():
-    e = dict(os.environ, CAVPLATOON_LIB=LIB)
-    e.setdefault("SUMO_HOME", "/usr/share/sumo")
-    return e
 
 
 class Example(unittest.TestCase):
@@ -73,7 +63,6 @@ class Example(unittest.TestCase):
         p = subprocess.run([PY, EXAMPLE, "--help"], env=env(), capture_output=True, text=True)
         self.assertEqual(p.returncode, 0)
         self.assertIn("--traci", p.stdout)
-
 
 
 if __name__ == "__main__":

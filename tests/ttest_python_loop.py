@@ -14,28 +14,11 @@ import subprocess
 import tempfile
 import unittest
 
-SRC = os.environ.get("CP_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.abspath(
-    __file__))))
-BUILD = os.environ.get("CP_BUILD_DIR", os.path.join(SRC, "build"))
-CLI = os.environ.get("CAVPLATOON", os.path.join(BUILD, "cavplatoon"))
-PY = "/usr/bin/python3"
+from cp_ttest import CLI, PY, SRC, fcd_body, lib_env as env
+
 EXAMPLE = os.path.join(SRC, "tools", "examples", "python_loop.py")
 DEFAULT = os.path.join(SRC, "configs", "default.ini")
 JOIN = os.path.join(SRC, "configs", "lanechange", "join.ini")
-LIB = os.path.join(BUILD, "libcavplatoon.so")
-
-
-def env():
-    e = dict(os.environ, CAVPLATOON_LIB=LIB)
-    e.setdefault("SUMO_HOME", "/usr/share/sumo")
-    return e
-
-
-def fcd_body(path):
-    """fcd.xml after its header comment (which holds a timestamp)."""
-    with open(path, "rb") as f:
-        data = f.read()
-    return data[data.index(b"<fcd-export"):]
 
 
 def leaves(j, prefix=""):

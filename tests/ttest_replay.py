@@ -24,31 +24,17 @@ import json
 import os
 import re
 import shutil
-import subprocess
 import sys
 import xml.etree.ElementTree as ET
 
-SRC = os.environ.get("CP_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-BUILD = os.environ.get("CP_BUILD_DIR", os.path.join(SRC, "build"))
-CLI = os.environ.get("CAVPLATOON", os.path.join(BUILD, "cavplatoon"))
+import cp_ttest
+from cp_ttest import BUILD, CLI, SRC, check, failures, run
+
 WORK = os.path.join(BUILD, "ttest_replay")
 AUTOMATED = ("AV", "CAV", "CAVu", "CAVu-LC")
 LENGTH_M = 5.0     # every vType in sumo_scenarios/us101/vtypes.add.xml is 5 m long
 WINDOW_M = 200.0   # the page's default window
 FRAME_S = 0.5      # tools/replay default: one frame per 0.5 s
-
-failures = []
-
-
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what)
-    if not cond:
-        failures.append(what)
-
-
-def run(cmd, **kw):
-    print("+ " + " ".join(cmd), flush=True)
-    return subprocess.run(cmd, check=False, text=True, capture_output=True, **kw)
 
 
 def read_fcd(path):
@@ -66,33 +52,11 @@ def read_fcd(path):
     return steps
 
 
-def browser_deps():
-    """npm ci of tests/browser into the build folder (once per lockfile); returns its dir."""
-    dst = os.path.join(BUILD, "browser-deps")
-    os.makedirs(dst, exist_ok=True)
-    lock_src = os.path.join(SRC, "tests", "browser", "package-lock.json")
-    lock_dst = os.path.join(dst, "package-lock.json")
-    fresh = (os.path.isfile(lock_dst)
-             and open(lock_src).read() == open(lock_dst).read()
-             and os.path.isdir(os.path.join(dst, "node_modules", "playwright-core")))
-    if not fresh:
-        for name in ("package.json", "package-lock.json"):
-            shutil.copy(os.path.join(SRC, "tests", "browser", name), dst)
-        env = dict(os.environ, PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD="1")
-        r = run(["npm", "ci", "--ignore-scripts", "--no-audit", "--no-fund"], cwd=dst, env=env)
-        print(r.stdout[-2000:], r.stderr[-2000:])
-        check(r.returncode == 0, "npm ci installs playwright-core")
-    return dst
-
-
 def drive(page, shot, deps):
     """Runs the browser driver on one page; returns its observations (or None)."""
     profile = os.path.join(WORK, "profile-" + os.path.basename(shot).split(".")[0])
     shutil.rmtree(profile, ignore_errors=True)
-    env = dict(os.environ, NODE_PATH=os.path.join(deps, "node_modules"))
-    r = run(["node", os.path.join(SRC, "tests", "browser", "replay_check.js"), page, shot,
-             profile], env=env, timeout=120)
-    sys.stderr.write(r.stderr[-4000:])
+    r = cp_ttest.browser("replay_check.js", [page, shot, profile], deps)
     check(r.returncode == 0, "the browser driver ran on %s" % os.path.basename(page))
     if r.returncode != 0:
         return None
@@ -110,8 +74,7 @@ def main():
     check(shutil.which("npm") is not None, "npm is installed")
     if failures:
         return 1
-    shutil.rmtree(WORK, ignore_errors=True)
-    os.makedirs(WORK)
+    cp_ttest.fresh_dir(os.path.basename(WORK))
     rundir = os.path.join(WORK, "run")
     r = run([CLI, "run", os.path.join(SRC, "configs", "default.ini"),
              "--set", "run.duration_s=30", "--out", rundir])
@@ -134,7 +97,7 @@ def main():
 
     steps = read_fcd(fcd_path)
     times = sorted(steps)
-    deps = browser_deps()
+    deps = cp_ttest.browser_deps("browser-deps")
     if failures:
         return 1
     obs = drive(page, os.path.join(WORK, "replay.png"), deps)
@@ -239,8 +202,7 @@ def main():
         check(info_value(pobs["info"], "svis_front") == "connected",
               "info shows the svis_front parameter")
     print("screenshots: %s %s" % (shot, os.path.join(WORK, "replay_params.png")))
-    print("%d failure(s)" % len(failures))
-    return 1 if failures else 0
+    return cp_ttest.summary()
 
 
 if __name__ == "__main__":

@@ -10,16 +10,13 @@ stopped by pid at the end. Missing Slurm or munge binaries are a failure, not a 
 import os
 import shutil
 import signal
-import sqlite3
 import subprocess
 import tempfile
 import time
 import unittest
 
-SRC = os.environ.get("CP_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.abspath(
-    __file__))))
-CLI = os.environ.get("CAVPLATOON", os.path.join(SRC, "build", "cavplatoon"))
-PY = "/usr/bin/python3"
+from cp_ttest import CLI, PY, SRC, table
+
 DAEMONS = ["munged", "munge", "unmunge", "slurmctld", "slurmd", "sbatch", "sinfo"]
 # differ between two executions of the same run
 TIMING = {"run_wall_time_s", "wall_time_s"}
@@ -67,14 +64,6 @@ def stop_pid(pid):
         os.kill(pid, signal.SIGKILL)
     except ProcessLookupError:
         pass
-
-
-def table(out_dir):
-    con = sqlite3.connect(os.path.join(out_dir, "results.sqlite"))
-    con.row_factory = sqlite3.Row
-    rows = {r["run_id"]: dict(r) for r in con.execute("SELECT * FROM runs")}
-    con.close()
-    return rows
 
 
 class SlurmTest(unittest.TestCase):

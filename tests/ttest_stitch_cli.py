@@ -10,25 +10,18 @@ import csv
 import json
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 
-SRC = os.environ.get("CP_SOURCE_DIR", os.path.join(os.path.dirname(__file__), ".."))
-CLI = os.environ.get("CAVPLATOON", os.path.join(SRC, "build", "cavplatoon"))
+import cp_ttest
+from cp_ttest import CLI, SRC, check
+
 REF = os.path.join(SRC, "sumo_scenarios", "us101", "profiles", "ngsim-seed1")
 VEH = os.path.join(SRC, "sumo_scenarios", "us101", "data", "ngsim_lane_vehicles.csv")
-FAILURES = []
-
-
-def check(cond, what):
-    if not cond:
-        FAILURES.append(what)
-        print("FAIL:", what)
 
 
 def run(args, **kw):
-    return subprocess.run(args, capture_output=True, text=True, timeout=120, cwd=SRC, **kw)
+    return cp_ttest.run(args, timeout=120, cwd=SRC, **kw)
 
 
 def main():
@@ -112,11 +105,7 @@ def main():
         check(p.returncode == 2, "plot-stitched: a lane without data exits 2")
     finally:
         shutil.rmtree(tmp)
-    if FAILURES:
-        print("%d check(s) failed" % len(FAILURES))
-        return 1
-    print("all checks passed")
-    return 0
+    return cp_ttest.summary()
 
 
 if __name__ == "__main__":

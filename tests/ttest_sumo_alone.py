@@ -12,28 +12,18 @@ traffic.source = routes is refused with one line and exit 2.
 import json
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 import xml.etree.ElementTree as ET
 
-SRC = os.environ.get("CP_SOURCE_DIR", os.path.join(os.path.dirname(__file__), ".."))
-CLI = os.environ.get("CAVPLATOON", os.path.join(SRC, "build", "cavplatoon"))
+import cp_ttest
+from cp_ttest import CLI, SRC, check
+
 TOOL = os.path.join(SRC, "tools", "cp_sumo_alone.py")
-FAILURES = []
-
-
-def check(cond, what):
-    if not cond:
-        FAILURES.append(what)
-        print("FAIL:", what)
 
 
 def run(args, **kw):
-    env = dict(os.environ, SUMO_HOME=os.environ.get("SUMO_HOME", "/usr/share/sumo"),
-               CAVPLATOON=CLI)
-    return subprocess.run(args, capture_output=True, text=True, timeout=300, cwd=SRC,
-                          env=env, **kw)
+    return cp_ttest.run(args, timeout=300, cwd=SRC, **kw)
 
 
 def main():
@@ -129,7 +119,4 @@ def main():
 
 if __name__ == "__main__":
     main()
-    if FAILURES:
-        print("%d failure(s)" % len(FAILURES))
-        sys.exit(1)
-    print("ok")
+    sys.exit(cp_ttest.summary("ok"))

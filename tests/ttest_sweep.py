@@ -16,18 +16,16 @@ import json
 import os
 import shutil
 import signal
-import sqlite3
 import subprocess
 import sys
 import tempfile
 import time
 import unittest
 
-SRC = os.environ.get("CP_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.abspath(
-    __file__))))
+import cp_ttest
+from cp_ttest import CLI, PY, SRC, runs
+
 SWEEP = os.path.join(SRC, "tools", "sweep")
-CLI = os.environ.get("CAVPLATOON", os.path.join(SRC, "build", "cavplatoon"))
-PY = "/usr/bin/python3"
 
 
 def copy_project(folder):
@@ -59,21 +57,6 @@ def write_sweep(folder, name, funcs, shares, seeds, duration_s):
     return path
 
 
-def env_with(cli):
-    env = dict(os.environ)
-    env["CAVPLATOON"] = cli
-    env.setdefault("SUMO_HOME", "/usr/share/sumo")
-    return env
-
-
-def rows(out_dir):
-    con = sqlite3.connect(os.path.join(out_dir, "results.sqlite"))
-    con.row_factory = sqlite3.Row
-    r = [dict(x) for x in con.execute("SELECT * FROM runs ORDER BY run_id")]
-    con.close()
-    return r
-
-
 def joblog_ids(out_dir, pattern="*.tsv"):
     ids = []
     for p in glob.glob(os.path.join(out_dir, "joblogs", pattern)):
@@ -103,15 +86,15 @@ class SweepTest(unittest.TestCase):
         shutil.rmtree(self.tmp, ignore_errors=True)
 
     def sweep(self, args, cli=CLI, timeout=80):
-        return subprocess.run([PY, SWEEP] + args, env=env_with(cli), capture_output=True,
-                              text=True, timeout=timeout)
+        return subprocess.run([PY, SWEEP] + args, env=cp_ttest.env(CAVPLATOON=cli),
+                              capture_output=True, text=True, timeout=timeout)
 
     def test_tiny_sweep_fills_database(self):
         sf = write_sweep(self.tmp, "tiny.ini", ["AV", "CAV"], ["0.1", "0.4"], 2, 20)
         out = os.path.join(self.tmp, "out")
         p = self.sweep([sf, "-j", "2", "--out", out])
         self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
-        r = rows(out)
+        r = runs(out)
         expect = {"%s-cv%s-s%03d" % (f, s, i) for f in ("AV", "CAV") for s in ("0.1", "0.4")
                   for i in range(2)}
         self.assertEqual({x["run_id"] for x in r}, expect)
@@ -145,7 +128,7 @@ class SweepTest(unittest.TestCase):
         # collecting again changes nothing and duplicates nothing
         p = self.sweep(["--collect", out])
         self.assertEqual(p.returncode, 0, p.stderr)
-        self.assertEqual(rows(out), r)
+        self.assertEqual(runs(out), r)
         # a second invocation has nothing to do
         p = self.sweep([sf, "-j", "2", "--out", out])
         self.assertEqual(p.returncode, 0, p.stderr)
@@ -155,7 +138,7 @@ class SweepTest(unittest.TestCase):
     def test_kill_and_restart(self):
         sf = write_sweep(self.tmp, "kill.ini", ["AV", "CAV"], ["0.1", "0.4"], 4, 60)
         out = os.path.join(self.tmp, "out")
-        proc = subprocess.Popen([PY, SWEEP, sf, "-j", "1", "--out", out], env=env_with(CLI),
+        proc = subprocess.Popen([PY, SWEEP, sf, "-j", "1", "--out", out], env=cp_ttest.env(),
                                 stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                 start_new_session=True)
         deadline = time.time() + 60
@@ -177,7 +160,7 @@ class SweepTest(unittest.TestCase):
         self.assertEqual(len(after), 16)
         for rid, mtime in before.items():
             self.assertEqual(after[rid], mtime, "%s was run again" % rid)
-        r = rows(out)
+        r = runs(out)
         self.assertEqual(len(r), 16)
         self.assertEqual(len({x["run_id"] for x in r}), 16)
         self.assertTrue(all(x["status"] == "ok" for x in r))
@@ -200,7 +183,7 @@ class SweepTest(unittest.TestCase):
         out = os.path.join(self.tmp, "out")
         p = self.sweep([sf, "-j", "2", "--out", out], cli=wrapper)
         self.assertEqual(p.returncode, 1, p.stdout + p.stderr)
-        r = {x["run_id"]: x for x in rows(out)}
+        r = {x["run_id"]: x for x in runs(out)}
         self.assertEqual(len(r), 4)
         for rid, x in r.items():
             if rid.endswith("-s001"):
@@ -215,7 +198,7 @@ class SweepTest(unittest.TestCase):
         p = self.sweep([sf, "-j", "2", "--out", out], cli=wrapper)
         self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
         self.assertIn("2 complete, 2 to run", p.stdout)
-        r = {x["run_id"]: x for x in rows(out)}
+        r = {x["run_id"]: x for x in runs(out)}
         self.assertEqual(len(r), 4)
         for rid, x in r.items():
             self.assertEqual(x["status"], "ok")
@@ -238,7 +221,7 @@ class SweepTest(unittest.TestCase):
             self.assertIn("CAVu-LC-cv0.02-s002", f.read().split())
         p = self.sweep(["--collect", out])
         self.assertEqual(p.returncode, 1)
-        self.assertTrue(all(x["status"] == "pending" for x in rows(out)))
+        self.assertTrue(all(x["status"] == "pending" for x in runs(out)))
         other = write_sweep(self.tmp, "plan.ini", ["CAVu"], ["0.02"], 3, 30)
         p = self.sweep([other, "--dry-run", "--out", out])
         self.assertEqual(p.returncode, 2)

@@ -5,8 +5,6 @@ it; then a real three-run sweep under a pseudo-terminal (util-linux `script`) sh
 with runs done out of the list and an ETA, erased before the summary lines, and the same
 sweep off a terminal prints no such line.
 """
-import importlib.machinery
-import importlib.util
 import os
 import shlex
 import subprocess
@@ -15,14 +13,10 @@ import tempfile
 import unittest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import cp_ttest  # noqa: E402
 import ttest_sweep as ts  # noqa: E402  (the project copy and the sweep file)
 
-SRC = ts.SRC
-sys.path.insert(0, os.path.join(SRC, "tools"))
-_loader = importlib.machinery.SourceFileLoader("cp_sweep_tool", ts.SWEEP)
-_spec = importlib.util.spec_from_loader("cp_sweep_tool", _loader)
-sweep = importlib.util.module_from_spec(_spec)
-_loader.exec_module(sweep)
+sweep = cp_ttest.load_tool("sweep", "cp_sweep_tool")
 
 HEAD = "Seq\tHost\tStarttime\tJobRuntime\tSend\tReceive\tExitval\tSignal\tCommand\n"
 
@@ -54,7 +48,7 @@ class OnTerminal(unittest.TestCase):
     def test_sweep_shows_progress_on_a_terminal_only(self):
         with tempfile.TemporaryDirectory() as w:
             sf = ts.write_sweep(w, "p.ini", ["CAV"], ["0.2"], 3, 60)
-            env = ts.env_with(ts.CLI)
+            env = cp_ttest.env()
             cmd = " ".join(shlex.quote(a) for a in
                            [ts.PY, ts.SWEEP, sf, "-j", "1", "--out", os.path.join(w, "tty")])
             typescript = os.path.join(w, "typescript")

@@ -21,11 +21,9 @@ import subprocess
 import tempfile
 import unittest
 
-SRC = os.environ.get("CP_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.abspath(
-    __file__))))
+from cp_ttest import CLI, PY, SRC
+
 SWEEP = os.path.join(SRC, "tools", "sweep")
-CLI = os.environ.get("CAVPLATOON", os.path.join(SRC, "build", "cavplatoon"))
-PY = "/usr/bin/python3"
 SCEN = os.path.join(SRC, "sumo_scenarios", "us101")
 
 

@@ -17,20 +17,10 @@ import subprocess
 import tempfile
 import unittest
 
-SRC = os.environ.get("CP_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.abspath(
-    __file__))))
+from cp_ttest import CLI, PY, SRC, table
+
 SWEEP = os.path.join(SRC, "tools", "sweep")
 DIFF = os.path.join(SRC, "tools", "sweep-diff")
-CLI = os.environ.get("CAVPLATOON", os.path.join(SRC, "build", "cavplatoon"))
-PY = "/usr/bin/python3"
-
-
-def table(out_dir):
-    con = sqlite3.connect(os.path.join(out_dir, "results.sqlite"))
-    con.row_factory = sqlite3.Row
-    rows = {r["run_id"]: dict(r) for r in con.execute("SELECT * FROM runs")}
-    con.close()
-    return rows
 
 
 class SweepSliceTest(unittest.TestCase):

@@ -19,17 +19,14 @@ tools/debian-packages.txt).
 import os
 import shutil
 import socket
-import sqlite3
 import subprocess
 import sys
 import tempfile
 import time
 import unittest
 
-SRC = os.environ.get("CP_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.abspath(
-    __file__))))
-CLI = os.environ.get("CAVPLATOON", os.path.join(SRC, "build", "cavplatoon"))
-PY = "/usr/bin/python3"
+from cp_ttest import CLI, PY, SRC, table
+
 SWEEP = os.path.join(SRC, "tools", "sweep")
 DIFF = os.path.join(SRC, "tools", "sweep-diff")
 SSHD = "/usr/sbin/sshd"
@@ -82,14 +79,6 @@ def wait_listen(host, port, proc, log, timeout_s=20):
         except OSError:
             time.sleep(0.1)
     raise AssertionError("sshd does not listen on %s:%d" % (host, port))
-
-
-def table(out_dir):
-    con = sqlite3.connect(os.path.join(out_dir, "results.sqlite"))
-    con.row_factory = sqlite3.Row
-    rows = {r["run_id"]: dict(r) for r in con.execute("SELECT * FROM runs")}
-    con.close()
-    return rows
 
 
 class SweepSshTest(unittest.TestCase):

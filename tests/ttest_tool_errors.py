@@ -26,11 +26,10 @@ import tempfile
 import time
 import unittest
 
-SRC = os.environ.get("CP_SOURCE_DIR", os.path.dirname(os.path.dirname(os.path.abspath(
-    __file__))))
+import cp_ttest
+from cp_ttest import CLI, PY, SRC
+
 TOOLS = os.path.join(SRC, "tools")
-CLI = os.environ.get("CAVPLATOON", os.path.join(SRC, "build", "cavplatoon"))
-PY = "/usr/bin/python3"
 RAW = os.path.join(SRC, "sumo_scenarios", "us101", "data", "ngsim",
                    "trajectories-0750am-first65535rows.csv.gz")
 PAIRS = os.path.join(SRC, "sumo_scenarios", "us101", "data", "ngsim_pairs.csv")
@@ -39,9 +38,7 @@ BOM = b"\xef\xbb\xbf"
 
 
 def env():
-    e = dict(os.environ, CAVPLATOON=CLI, MPLBACKEND="Agg")
-    e.setdefault("SUMO_HOME", "/usr/share/sumo")
-    return e
+    return cp_ttest.env(MPLBACKEND="Agg")
 
 
 def tool(name, *args):

@@ -18,32 +18,16 @@ Checks, in a few seconds:
 import json
 import math
 import os
-import subprocess
 import sys
 import tempfile
 
-SRC = os.environ.get("CP_SOURCE_DIR",
-                     os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-BUILD = os.environ.get("CP_BUILD_DIR", os.path.join(SRC, "build"))
-CLI = os.environ.get("CAVPLATOON", os.path.join(BUILD, "cavplatoon"))
+import cp_ttest
+from cp_ttest import SRC, check, run
+
 TOOL = os.path.join(SRC, "tools", "validate-acc")
 DATA = os.path.join(SRC, "data", "openacc-zalazone")
 P7 = os.path.join(DATA, "dynamic_part7.csv.gz")
 P21 = os.path.join(DATA, "dynamic_part21.csv.gz")
-
-failures = []
-
-
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what, flush=True)
-    if not cond:
-        failures.append(what)
-
-
-def run(cmd):
-    print("+ " + " ".join(cmd), flush=True)
-    env = dict(os.environ, CAVPLATOON=CLI)
-    return subprocess.run(cmd, text=True, capture_output=True, check=False, env=env)
 
 
 def finite(x):
@@ -128,11 +112,7 @@ def main():
                   and not os.path.exists(outd),
                   "bad input %s: exit 2, one line, nothing written (%d: %s)" % (
                       os.path.basename(args[-1]), r.returncode, r.stderr.strip()))
-    if failures:
-        print("%d check(s) failed" % len(failures))
-        return 1
-    print("all checks passed")
-    return 0
+    return cp_ttest.summary()
 
 
 if __name__ == "__main__":

@@ -19,32 +19,15 @@ Checks, on a small subset so it stays well under 90 s on two cores:
 import json
 import math
 import os
-import subprocess
 import sys
 import tempfile
 
-SRC = os.environ.get("CP_SOURCE_DIR",
-                     os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-BUILD = os.environ.get("CP_BUILD_DIR", os.path.join(SRC, "build"))
-CLI = os.environ.get("CAVPLATOON", os.path.join(BUILD, "cavplatoon"))
+import cp_ttest
+from cp_ttest import CLI, SRC, check, run
+
 TOOL = os.path.join(SRC, "tools", "validate-humans")
 PAIRS = os.path.join(SRC, "sumo_scenarios", "us101", "data", "ngsim_pairs.csv")
 HEADER = "pair_id,t_s,x_leader_m,v_leader_mps,leader_length_m,x_follower_m,v_follower_mps"
-
-failures = []
-
-
-def check(cond, what):
-    print(("ok   " if cond else "FAIL ") + what, flush=True)
-    if not cond:
-        failures.append(what)
-
-
-def run(cmd):
-    print("+ " + " ".join(cmd), flush=True)
-    env = dict(os.environ, SUMO_HOME=os.environ.get("SUMO_HOME", "/usr/share/sumo"),
-               CAVPLATOON=CLI)
-    return subprocess.run(cmd, text=True, capture_output=True, check=False, env=env)
 
 
 def first_pairs(n):
@@ -225,10 +208,7 @@ def main():
         test_equilibrium(work)
         test_delay_recovery(work)
         test_bad_input(work)
-    if failures:
-        print("%d check(s) failed" % len(failures))
-        sys.exit(1)
-    print("validate-humans checks passed")
+    sys.exit(cp_ttest.summary("validate-humans checks passed"))
 
 
 if __name__ == "__main__":
