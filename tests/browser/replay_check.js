@@ -11,29 +11,18 @@
 // when the browser ran (whatever it observed), 1 when it could not be started or the page
 // failed.
 "use strict";
-const path = require("path");
-const { chromium } = require("playwright-core");
+const { openReplay } = require("./replay_page");
 
 async function main() {
   const [page_file, shot, profile] = process.argv.slice(2);
-  const out = { console_errors: [], page_errors: [] };
-  const context = await chromium.launchPersistentContext(profile, {
-    executablePath: "/usr/bin/chromium",
-    headless: true,
-    args: ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-           "--disable-background-networking", "--disable-component-update", "--disable-sync"],
-    viewport: { width: 1400, height: 700 },
-    offline: true,
-  });
-  try {
-    const page = context.pages()[0] || (await context.newPage());
+  const out = { console_errors: [], page_errors: [], requests: [] };
+  const { context, page } = await openReplay(page_file, profile, 700, page => {
     page.on("console", m => { if (m.type() === "error") out.console_errors.push(m.text()); });
     page.on("pageerror", e => out.page_errors.push(String(e)));
     // Any request other than the file itself means the page is not self-contained.
-    out.requests = [];
     page.on("request", r => out.requests.push(r.url()));
-    await page.goto("file://" + path.resolve(page_file));
-    await page.waitForFunction(() => window.replay !== undefined, null, { timeout: 20000 });
+  });
+  try {
     out.frame_count = await page.evaluate(() => window.replay.frameCount);
     out.visible0 = await page.evaluate(() => window.replay.visibleVehicles());
     out.drawn0 = await page.evaluate(() => window.replay.drawn());

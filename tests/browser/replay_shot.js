@@ -4,28 +4,19 @@
 //
 //   node replay_shot.js PAGE.html SHOT.png USER_DATA_DIR T_S FOLLOW_ID [SELECT_ID] [WINDOW_M]
 //
-// Drives Debian's chromium through playwright-core (as replay_check.js) and prints the
-// drawn vehicles as JSON. Exit 1 when the browser or the page failed or an id is unknown.
+// Drives Debian's chromium through playwright-core (replay_page.js, as replay_check.js) and
+// prints the drawn vehicles as JSON. Exit 1 when the browser or the page failed or an id is
+// unknown.
 "use strict";
-const path = require("path");
-const { chromium } = require("playwright-core");
+const { openReplay } = require("./replay_page");
 
 async function main() {
   const [pageFile, shot, profile, t, follow, select, win] = process.argv.slice(2);
-  const context = await chromium.launchPersistentContext(profile, {
-    executablePath: "/usr/bin/chromium",
-    headless: true,
-    args: ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-           "--disable-background-networking", "--disable-component-update", "--disable-sync"],
-    viewport: { width: 1400, height: 560 },
-    offline: true,
+  const errors = [];
+  const { context, page } = await openReplay(pageFile, profile, 560, page => {
+    page.on("pageerror", e => errors.push(String(e)));
   });
   try {
-    const page = context.pages()[0] || (await context.newPage());
-    const errors = [];
-    page.on("pageerror", e => errors.push(String(e)));
-    await page.goto("file://" + path.resolve(pageFile));
-    await page.waitForFunction(() => window.replay !== undefined, null, { timeout: 20000 });
     if (win) await page.locator("#window").selectOption(String(win));
     const ok = await page.evaluate(([t, follow, select]) => {
       const r = window.replay;
