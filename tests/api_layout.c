@@ -9,75 +9,50 @@
 
 #include "cavplatoon.h"
 
-static int first;
+static int first, first_field;
 
 static void begin(const char *name, size_t size) {
     printf("%s\"%s\": {\"size\": %zu, \"fields\": {", first ? "" : ", ", name, size);
     first = 0;
+    first_field = 1;
 }
 
-#define FIELD(type, f, sep) printf("%s\"%s\": %zu", sep, #f, offsetof(type, f))
+static void field(const char *name, size_t offset) {
+    printf("%s\"%s\": %zu", first_field ? "" : ", ", name, offset);
+    first_field = 0;
+}
+
+/* The fields of each structure, in the header's order: F(T, name) for each. */
+#define CP_VEHICLE_INIT_FIELDS(T, F) F(T, handle) F(T, id) F(T, type) F(T, route) \
+    F(T, role) F(T, lane_index) F(T, pos_m) F(T, v_mps)
+#define CP_VEHICLE_STATE_FIELDS(T, F) F(T, id) F(T, lane) F(T, lane_index) \
+    F(T, lane_pos_m) F(T, x_m) F(T, y_m) F(T, v_mps) F(T, a_mps2) F(T, length_m) \
+    F(T, has_leader) F(T, leader) F(T, gap_m)
+#define CP_DEPARTURE_FIELDS(T, F) F(T, id) F(T, type) F(T, length_m) F(T, role) \
+    F(T, type_tau_s) F(T, type_min_gap_m)
+#define CP_COLLISION_INFO_FIELDS(T, F) F(T, collider) F(T, victim) F(T, lane) \
+    F(T, pos_m) F(T, collider_v_mps) F(T, victim_v_mps)
+#define CP_COMMAND_FIELDS(T, F) F(T, id) F(T, handle) F(T, flags) F(T, type) \
+    F(T, length_m) F(T, tau_s) F(T, mode) F(T, mode_name) F(T, rgba) F(T, svis_changed) \
+    F(T, svis) F(T, svis_name) F(T, lane_index) F(T, lane_hold_s) F(T, v_mps)
+
+/* One structure's entry: its size, then each field of its list with its offset. */
+#define FIELD(type, f) field(#f, offsetof(type, f));
+#define LAYOUT(type, fields)        \
+    do {                            \
+        begin(#type, sizeof(type)); \
+        fields(type, FIELD)         \
+        printf("}}");               \
+    } while (0)
 
 int main(void) {
     first = 1;
     printf("{");
-    begin("cp_vehicle_init", sizeof(cp_vehicle_init));
-    FIELD(cp_vehicle_init, handle, "");
-    FIELD(cp_vehicle_init, id, ", ");
-    FIELD(cp_vehicle_init, type, ", ");
-    FIELD(cp_vehicle_init, route, ", ");
-    FIELD(cp_vehicle_init, role, ", ");
-    FIELD(cp_vehicle_init, lane_index, ", ");
-    FIELD(cp_vehicle_init, pos_m, ", ");
-    FIELD(cp_vehicle_init, v_mps, ", ");
-    printf("}}");
-    begin("cp_vehicle_state", sizeof(cp_vehicle_state));
-    FIELD(cp_vehicle_state, id, "");
-    FIELD(cp_vehicle_state, lane, ", ");
-    FIELD(cp_vehicle_state, lane_index, ", ");
-    FIELD(cp_vehicle_state, lane_pos_m, ", ");
-    FIELD(cp_vehicle_state, x_m, ", ");
-    FIELD(cp_vehicle_state, y_m, ", ");
-    FIELD(cp_vehicle_state, v_mps, ", ");
-    FIELD(cp_vehicle_state, a_mps2, ", ");
-    FIELD(cp_vehicle_state, length_m, ", ");
-    FIELD(cp_vehicle_state, has_leader, ", ");
-    FIELD(cp_vehicle_state, leader, ", ");
-    FIELD(cp_vehicle_state, gap_m, ", ");
-    printf("}}");
-    begin("cp_departure", sizeof(cp_departure));
-    FIELD(cp_departure, id, "");
-    FIELD(cp_departure, type, ", ");
-    FIELD(cp_departure, length_m, ", ");
-    FIELD(cp_departure, role, ", ");
-    FIELD(cp_departure, type_tau_s, ", ");
-    FIELD(cp_departure, type_min_gap_m, ", ");
-    printf("}}");
-    begin("cp_collision_info", sizeof(cp_collision_info));
-    FIELD(cp_collision_info, collider, "");
-    FIELD(cp_collision_info, victim, ", ");
-    FIELD(cp_collision_info, lane, ", ");
-    FIELD(cp_collision_info, pos_m, ", ");
-    FIELD(cp_collision_info, collider_v_mps, ", ");
-    FIELD(cp_collision_info, victim_v_mps, ", ");
-    printf("}}");
-    begin("cp_command", sizeof(cp_command));
-    FIELD(cp_command, id, "");
-    FIELD(cp_command, handle, ", ");
-    FIELD(cp_command, flags, ", ");
-    FIELD(cp_command, type, ", ");
-    FIELD(cp_command, length_m, ", ");
-    FIELD(cp_command, tau_s, ", ");
-    FIELD(cp_command, mode, ", ");
-    FIELD(cp_command, mode_name, ", ");
-    FIELD(cp_command, rgba, ", ");
-    FIELD(cp_command, svis_changed, ", ");
-    FIELD(cp_command, svis, ", ");
-    FIELD(cp_command, svis_name, ", ");
-    FIELD(cp_command, lane_index, ", ");
-    FIELD(cp_command, lane_hold_s, ", ");
-    FIELD(cp_command, v_mps, ", ");
-    printf("}}");
+    LAYOUT(cp_vehicle_init, CP_VEHICLE_INIT_FIELDS);
+    LAYOUT(cp_vehicle_state, CP_VEHICLE_STATE_FIELDS);
+    LAYOUT(cp_departure, CP_DEPARTURE_FIELDS);
+    LAYOUT(cp_collision_info, CP_COLLISION_INFO_FIELDS);
+    LAYOUT(cp_command, CP_COMMAND_FIELDS);
     printf(", \"flags\": {\"TYPE\": %d, \"TYPE_IF_DEFINED\": %d, \"LENGTH\": %d, "
            "\"TAKE_CONTROL\": %d, \"FREEZE_LANES\": %d, \"TAU\": %d, \"MODE\": %d, "
            "\"SVIS\": %d, \"LANE\": %d, \"SPEED\": %d, \"OWN_LANE_CHANGES\": %d}",
