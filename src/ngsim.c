@@ -2,11 +2,11 @@
 #include "ngsim.h"
 
 #include "cp_buf.h"
+#include "cp_lines.h"
 
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -85,19 +85,20 @@ int cp_ngsim_load(cp_ngsim_data *data, const char *path, cp_diag *d) {
     static const char *const names[N_FIELDS] = {"vehicle_id", "ngsim_lane", "t_s", "y_m",
                                                 "v_mps", "a_mps2", "length_m"};
     memset(data, 0, sizeof *data);
-    FILE *f = fopen(path, "r");
-    if (f == NULL) {
-        return cp_diag_set(d, CP_EIO, path, 0, "cannot read: %s", strerror(errno));
+    cp_lines r;
+    int rc = cp_lines_open(&r, path, d);
+    if (rc != CP_OK) {
+        return rc;
     }
-    char buf[512];
-    int line = 0, rc = CP_OK;
+    char *buf = r.buf;
+    int line = 0;
     size_t vcap = 0, scap = 0;
-    while (fgets(buf, sizeof buf, f) != NULL) {
-        line++;
-        if (strchr(buf, '\n') == NULL && !feof(f)) {
-            rc = cp_diag_set(d, CP_EINVAL, path, line, "line too long");
-            goto fail;
+    for (;;) {
+        rc = cp_lines_next(&r, d);
+        if (rc <= 0) {
+            break;
         }
+        line = r.line;
         if (line == 1) {
             if (strncmp(buf, HEADER, strlen(HEADER)) != 0 ||
                 strspn(buf + strlen(HEADER), "\r\n") != strlen(buf + strlen(HEADER))) {
@@ -173,18 +174,17 @@ int cp_ngsim_load(cp_ngsim_data *data, const char *path, cp_diag *d) {
             goto fail;
         }
     }
-    if (ferror(f)) {
-        rc = cp_diag_set(d, CP_EIO, path, line, "read error");
+    if (rc < 0) {
         goto fail;
     }
     if (data->n_vehicles == 0) {
-        rc = cp_diag_set(d, CP_EINVAL, path, line, "no data rows");
+        rc = cp_diag_set(d, CP_EINVAL, path, r.line, "no data rows");
         goto fail;
     }
-    fclose(f);
+    cp_lines_close(&r);
     return CP_OK;
 fail:
-    fclose(f);
+    cp_lines_close(&r);
     cp_ngsim_free(data);
     return rc;
 }

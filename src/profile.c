@@ -2,10 +2,9 @@
 #include "profile.h"
 
 #include "cp_buf.h"
+#include "cp_lines.h"
 
-#include <errno.h>
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -36,19 +35,20 @@ static int check_sample(const cp_profile *p, double t, double v, const char *pat
 
 int cp_profile_load(cp_profile *p, const char *path, cp_diag *d) {
     memset(p, 0, sizeof *p);
-    FILE *f = fopen(path, "r");
-    if (f == NULL) {
-        return cp_diag_set(d, CP_EIO, path, 0, "cannot read: %s", strerror(errno));
+    cp_lines r;
+    int rc = cp_lines_open(&r, path, d);
+    if (rc != CP_OK) {
+        return rc;
     }
-    char buf[512];
-    int line = 0, rc = CP_OK;
+    char *buf = r.buf;
+    int line = 0;
     size_t cap = 0;
-    while (fgets(buf, sizeof buf, f) != NULL) {
-        line++;
-        if (strchr(buf, '\n') == NULL && !feof(f)) {
-            rc = cp_diag_set(d, CP_EINVAL, path, line, "line too long");
-            goto fail;
+    for (;;) {
+        rc = cp_lines_next(&r, d);
+        if (rc <= 0) {
+            break;
         }
+        line = r.line;
         if (line == 1) {
             if (strncmp(buf, "t_s,v_mps", 9) != 0) {
                 rc = cp_diag_set(d, CP_EINVAL, path, line, "expected the header 't_s,v_mps'");
@@ -84,18 +84,17 @@ int cp_profile_load(cp_profile *p, const char *path, cp_diag *d) {
             goto fail;
         }
     }
-    if (ferror(f)) {
-        rc = cp_diag_set(d, CP_EIO, path, line, "read error");
+    if (rc < 0) {
         goto fail;
     }
     if (p->n == 0) {
-        rc = cp_diag_set(d, CP_EINVAL, path, line, "no samples");
+        rc = cp_diag_set(d, CP_EINVAL, path, r.line, "no samples");
         goto fail;
     }
-    fclose(f);
+    cp_lines_close(&r);
     return CP_OK;
 fail:
-    fclose(f);
+    cp_lines_close(&r);
     cp_profile_free(p);
     return rc;
 }
