@@ -59,6 +59,9 @@ struct sv_sim {
     std::vector<std::string> departed, arrived; /* of the last step */
     std::unordered_map<std::string, int> lane_keys; /* lane id -> key */
     std::vector<int> lane_index;                     /* key -> lane index */
+    std::vector<int> lane_edge;                      /* key -> edge key */
+    std::unordered_map<std::string, int> edge_keys;  /* edge part of a lane id -> key */
+    bool strings;     /* the last snapshot was taken with strings */
     bool check;       /* CP_SHIM_CHECK=1: every snapshot also read the plain way, compared */
     long steps;       /* sv_step calls */
     double ts;        /* SUMO's step length TS [s] (Simulation::getDeltaT) */
@@ -164,6 +167,11 @@ static int lane_key_of(sv_sim *s, const std::string &lane, const std::string &ve
     }
     int key = (int)s->lane_index.size();
     s->lane_index.push_back(lib::Vehicle::getLaneIndex(veh_id));
+    /* the edge as cavplatoon.h's edge_key: the id without "_<index>" (whole when empty) */
+    size_t u = lane.rfind('_');
+    std::string edge = u == std::string::npos || u == 0 ? lane : lane.substr(0, u);
+    auto e = s->edge_keys.emplace(edge, (int)s->edge_keys.size()).first;
+    s->lane_edge.push_back(e->second);
     s->lane_keys.emplace(lane, key);
     return key;
 }
@@ -443,6 +451,7 @@ int sv_snapshot(sv_sim *s, sv_vehicle *buf, size_t cap, size_t *n, double look_a
         const bool strings = !(flags & SV_SNAP_NO_STRINGS);
         const bool all_pos = !(flags & SV_SNAP_BOUND_POSITIONS);
         s->snap.clear();
+        s->strings = strings;
         size_t k = 0;
         for (veh_rec *rp : s->live) {
             veh_rec &r = *rp;
@@ -479,6 +488,7 @@ int sv_snapshot(sv_sim *s, sv_vehicle *buf, size_t cap, size_t *n, double look_a
                 v->id[0] = v->type[0] = v->lane[0] = '\0';
             }
             v->lane_key = r.lane_key;
+            v->edge_key = r.lane_key >= 0 ? s->lane_edge[(size_t)r.lane_key] : -1;
             v->lane_index = r.lane_key >= 0 ? s->lane_index[(size_t)r.lane_key]
                                             : lib::Vehicle::getLaneIndex(r.id);
             v->user = r.user;
@@ -544,6 +554,18 @@ int sv_position(sv_sim *s, sv_vehicle *buf, size_t k) {
         buf[k].x_m = p.x;
         buf[k].y_m = p.y;
         buf[k].has_pos = 1;
+        return CP_OK;
+    });
+}
+
+int sv_leader_k(sv_sim *s, sv_vehicle *buf, size_t k, double look_ahead_m) {
+    return sv_guard(s, [&] {
+        if (k >= s->snap.size()) {
+            sv_msg(s, "no such snapshot entry");
+            return CP_EINVAL;
+        }
+        veh_rec &r = *s->snap[k];
+        leader_of(s, r.id, with_static(r).min_gap_m, look_ahead_m, &buf[k], s->strings);
         return CP_OK;
     });
 }

@@ -40,6 +40,8 @@ typedef struct sv_vehicle {
     int lane_index;         /* 0 = rightmost */
     int lane_key;           /* the lane as a small integer (equal keys = equal lane ids), -1
                             ** while not on a lane */
+    int edge_key;           /* the lane's edge (its id without "_<index>"; the whole id when
+                            ** that is empty) as a small integer, -1 while not on a lane */
     int user;               /* the caller's index bound with sv_bind, -1 when unbound */
     double lane_pos_m;      /* front bumper along the lane [m] */
     int has_pos;            /* 1 when x_m, y_m are filled (see SV_SNAP_BOUND_POSITIONS) */
@@ -133,6 +135,10 @@ int sv_position(sv_sim *s, sv_vehicle *buf, size_t k);
 
 /* SUMO's leader of one vehicle within look_ahead_m, with the gap convention above. */
 int sv_leader(sv_sim *s, const char *id, double look_ahead_m, sv_vehicle *v);
+
+/* sv_leader for entry k of the last snapshot (buf as given to it), without the id: its
+** leader_user and gap; leader stays "" with SV_SNAP_NO_STRINGS given to that snapshot. */
+int sv_leader_k(sv_sim *s, sv_vehicle *buf, size_t k, double look_ahead_m);
 
 /* Commands the speed of entry k of the last snapshot (as sv_set_speed, without the id). */
 int sv_set_speed_k(sv_sim *s, size_t k, double v_mps);

@@ -143,6 +143,33 @@ typedef struct cp_vehicle_state {
     double gap_m;           /* bumper-to-bumper gap [m]; ignored without a leader */
 } cp_vehicle_state;
 
+/* The same state without strings, for cp_controller_step_h (the path `run` takes: no id
+** lookup or string copy per vehicle and tick). Vehicles are named by their handles
+** (cp_controller_fleet, cp_controller_depart); the edge is a key of the client's choosing. */
+typedef struct cp_vehicle_state_h {
+    int handle;             /* the vehicle's handle; one the controller never gave is ignored */
+    int edge_key;           /* its lane's edge (the lane id without its "_<index>"): equal keys
+                            ** exactly when on the same edge; -1 while not on a lane */
+    int lane_index;
+    double lane_pos_m;      /* front bumper along the lane [m] */
+    int has_pos;            /* 1: x_m, y_m are given; 0: the controller asks the position
+                            ** function for them when it needs them (see
+                            ** cp_controller_set_position_fn) */
+    double x_m, y_m;        /* front bumper, network coordinates [m] */
+    double v_mps;           /* speed [m/s] */
+    double a_mps2;          /* acceleration over the last step [m/s^2] */
+    double length_m;        /* [m] */
+    int has_leader;         /* 1 when a leader was found within the radar range */
+    int leader_handle;      /* the leader's handle; -1 when none or one the controller never
+                            ** gave (such a leader counts as no leader, as an unknown id) */
+    double gap_m;           /* bumper-to-bumper gap [m]; ignored without a leader */
+} cp_vehicle_state_h;
+
+/* The position of vehicle `handle` in the world state of the step being computed (its front
+** bumper, as x_m, y_m), for cp_controller_step_h entries given with has_pos = 0. Returns
+** CP_OK, or a status that makes the step fail with it. */
+typedef int (*cp_position_fn)(void *ctx, int handle, double *x_m, double *y_m);
+
 /* A vehicle that entered the network in the last step. Set role to CP_ROLE_DEFAULT unless
 ** the client decides it (0 is CP_ROLE_THV). */
 typedef struct cp_departure {
@@ -267,6 +294,23 @@ int cp_controller_check_vtypes(cp_controller *c, const char (*types)[CP_ID_MAX],
 ** infinite number of a known vehicle (nothing computed). */
 int cp_controller_step(cp_controller *c, double t_s, const cp_vehicle_state *world, size_t n,
                        cp_command *cmds, size_t cap, size_t *n_cmds);
+
+/* cp_controller_step with the world state by handles (cp_vehicle_state_h): the same
+** commands and summary, bit for bit, as cp_controller_step given the same vehicles by id
+** (a handle given twice: its last entry counts). */
+int cp_controller_step_h(cp_controller *c, double t_s, const cp_vehicle_state_h *world,
+                         size_t n, cp_command *cmds, size_t cap, size_t *n_cmds);
+
+/* Sets the function (and its ctx) that cp_controller_step_h asks for the positions left out
+** of its world state; NULL: every entry must have has_pos = 1. The controller asks for the
+** position of each vehicle that broadcasts or is automated (cp_controller_needs_position)
+** at every step, and of the others only when a radar measures them: a client that reads
+** positions only on request saves one read per vehicle and step for most humans. */
+int cp_controller_set_position_fn(cp_controller *c, cp_position_fn fn, void *ctx);
+
+/* *needs = 1 when the controller reads vehicle `handle`'s position at every step (it
+** broadcasts V2V messages or is automated), else 0. Known once the vehicle has its handle. */
+int cp_controller_needs_position(cp_controller *c, int handle, int *needs);
 
 /* A vehicle entered the network in the last step (t_s: the time after that step). Gives
 ** back the commands that configure it (apply them in order, before the next

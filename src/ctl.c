@@ -29,10 +29,6 @@ struct cp_controller {
     int interrupted;
 };
 
-int sim_index(const sim *s, const char *id) {
-    return cp_idmap_get(&s->ids, id);
-}
-
 static const char *kind_type(const veh *v) {
     switch (v->kind) {
     case CP_KIND_THV:
@@ -527,7 +523,7 @@ static void broadcast(sim *s, double t_state_s) {
         if (!v->connected || v->state != VEH_DRIVING || v->snap < 0) {
             continue;
         }
-        const cp_vehicle_state *sn = &s->snap[v->snap];
+        const cp_vehicle_state_h *sn = &s->snap[v->snap];
         v->sent_now = cp_v2v_send(&v->v2v, &s->cfg->v2v, t_state_s, sn->x_m, sn->y_m,
                                   sn->v_mps, sn->a_mps2, &v->msg_now);
         if (!v->in_conn) {
@@ -553,7 +549,7 @@ static void record_metrics(sim *s, double t_state_s) {
         if (v->state != VEH_DRIVING || v->snap < 0) {
             continue; /* lane leaders are recorded too; the aggregates leave them out */
         }
-        const cp_vehicle_state *sn = &s->snap[v->snap];
+        const cp_vehicle_state_h *sn = &s->snap[v->snap];
         cp_metrics_sample m = {.t_s = t_state_s, .v_mps = sn->v_mps, .a_mps2 = sn->a_mps2,
                                .ctrl = (int)v->ctrl, .has_leader = sn->has_leader,
                                .gap_m = sn->has_leader ? sn->gap_m : 0.0};
@@ -580,10 +576,13 @@ static void sim_free(sim *s) {
     free(s->cands);
     free(s->nb);
     free(s->nb_of);
+    free(s->nb_prev);
     json_decref(s->collisions);
     json_decref(s->teleports);
     json_decref(s->removals);
     cp_idmap_free(&s->ids);
+    cp_idmap_free(&s->edges);
+    free(s->hbuf);
     free(s->vtype_ids);
 }
 
@@ -597,7 +596,11 @@ static int setup(sim *s, cp_diag *d) {
     s->cands = calloc((size_t)s->cands_cap, sizeof *s->cands);
     s->nb = calloc((size_t)s->cap, sizeof *s->nb);
     s->nb_of = calloc((size_t)s->cap, sizeof *s->nb_of);
-    if (s->conn == NULL || s->cands == NULL || s->nb == NULL || s->nb_of == NULL) {
+    s->nb_prev = calloc((size_t)s->cap + 1, sizeof *s->nb_prev);
+    s->hbuf_cap = (size_t)s->cap + 1;
+    s->hbuf = calloc(s->hbuf_cap, sizeof *s->hbuf);
+    if (s->conn == NULL || s->cands == NULL || s->nb == NULL || s->nb_of == NULL ||
+        s->nb_prev == NULL || s->hbuf == NULL || cp_idmap_init(&s->edges, 64) != CP_OK) {
         return cp_diag_set(d, CP_ENOMEM, NULL, 0, "out of memory");
     }
     int rc = cp_svis_params_derive(&s->svis, &c->svis, c->v2v.gps_sd_m,
@@ -653,19 +656,61 @@ static int null_handle(void) {
     return CP_EINVAL;
 }
 
-/* Finite and not NaN: every number of a vehicle's state. */
-static int state_ok(const cp_vehicle_state *w) {
-    return isfinite(w->lane_pos_m) && isfinite(w->x_m) && isfinite(w->y_m) &&
+/* Finite and not NaN: every number of a vehicle's state (the position when given). */
+static int state_ok(const cp_vehicle_state_h *w) {
+    return isfinite(w->lane_pos_m) && (!w->has_pos || (isfinite(w->x_m) && isfinite(w->y_m))) &&
            isfinite(w->v_mps) && isfinite(w->a_mps2) && isfinite(w->length_m) &&
            (!w->has_leader || isfinite(w->gap_m));
 }
 
-int cp_controller_step(cp_controller *c, double t_s, const cp_vehicle_state *world, size_t n,
-                       cp_command *cmds, size_t cap, size_t *n_cmds) {
-    if (c == NULL) {
-        return null_handle();
+/* Room for n entries in s->hbuf. */
+static int hbuf_reserve(sim *s, size_t n) {
+    if (n <= s->hbuf_cap) {
+        return CP_OK;
     }
-    cp_diag_clear(&c->diag);
+    cp_vehicle_state_h *b = realloc(s->hbuf, n * sizeof *b);
+    if (b == NULL) {
+        return CP_ENOMEM;
+    }
+    s->hbuf = b;
+    s->hbuf_cap = n;
+    return CP_OK;
+}
+
+/* The edge key of a lane id (the id without its "_<index>", as the shim makes it): the
+** order of first sight; -1 for "" (not on a lane). */
+static int edge_key(sim *s, const char *lane, int *key) {
+    if (lane[0] == '\0') {
+        *key = -1;
+        return CP_OK;
+    }
+    char edge[CP_ID_MAX];
+    const char *u = strrchr(lane, '_');
+    size_t len = u != NULL ? (size_t)(u - lane) : strlen(lane);
+    if (len == 0) {
+        len = strlen(lane); /* "_0": no edge part, the whole id stands for itself */
+    }
+    len = len < sizeof edge - 1 ? len : sizeof edge - 1;
+    memcpy(edge, lane, len);
+    edge[len] = '\0';
+    int k = cp_idmap_get(&s->edges, edge);
+    if (k < 0) {
+        k = (int)s->edges.count;
+        int rc = cp_idmap_put(&s->edges, edge, k);
+        if (rc == CP_ERANGE && (rc = cp_idmap_grow(&s->edges)) == CP_OK) {
+            rc = cp_idmap_put(&s->edges, edge, k);
+        }
+        if (rc != CP_OK) {
+            return rc;
+        }
+    }
+    *key = k;
+    return CP_OK;
+}
+
+/* The checks every step makes before its world state is read. */
+static int step_begin(cp_controller *c, double t_s, const void *world, size_t n,
+                      const cp_command *cmds, size_t cap, size_t *n_cmds) {
     if ((world == NULL && n > 0) || (cmds == NULL && cap > 0) || n_cmds == NULL) {
         return bad(c, CP_EINVAL, "%s", "NULL argument");
     }
@@ -676,33 +721,72 @@ int cp_controller_step(cp_controller *c, double t_s, const cp_vehicle_state *wor
     if (!isfinite(t_s)) {
         return bad(c, CP_EINVAL, "%s", "t_s is not a finite number");
     }
+    return hbuf_reserve(&c->s, n) == CP_OK ? CP_OK : bad(c, CP_ENOMEM, "%s", "out of memory");
+}
+
+int sim_need_pos(sim *s, int i) {
+    cp_vehicle_state_h *w = &s->hbuf[s->v[i].snap];
+    if (w->has_pos) {
+        return CP_OK;
+    }
+    double x = NAN, y = NAN;
+    int rc = s->pos_fn != NULL ? s->pos_fn(s->pos_ctx, i, &x, &y) : CP_EINVAL;
+    if (rc == CP_OK && (!isfinite(x) || !isfinite(y))) {
+        rc = CP_EINVAL;
+    }
+    if (rc != CP_OK) {
+        if (s->pos_rc == CP_OK) {
+            s->pos_rc = rc;
+            s->pos_failed = i;
+        }
+        return rc;
+    }
+    w->x_m = x;
+    w->y_m = y;
+    w->has_pos = 1;
+    return CP_OK;
+}
+
+/* The position failure of this tick as the step's error. */
+static int pos_fail(cp_controller *c) {
+    sim *s = &c->s;
+    char what[CP_ID_MAX + 64];
+    snprintf(what, sizeof what, "vehicle '%s': ", s->v[s->pos_failed].id);
+    cp_diag_set(&c->diag, s->pos_rc, NULL, 0, "%s%s", what,
+                s->pos_fn == NULL ? "has_pos = 0 and no position function was set"
+                                  : "the position function failed (or gave NaN)");
+    s->snap = NULL;
+    return s->pos_rc;
+}
+
+/* One tick on the m known vehicles of s->hbuf (both step functions end here): each
+** vehicle's index in it, then the models and the commands. */
+static int step_world(cp_controller *c, double t_s, size_t m, cp_command *cmds, size_t cap,
+                      size_t *n_cmds) {
     sim *s = &c->s;
     const cp_config *cf = s->cfg;
-    /* which vehicle is where in the world array; nothing changes before it is all checked */
     for (int i = 0; i < s->nv; i++) {
         s->v[i].snap = -1;
     }
-    size_t known = 0;
-    for (size_t i = 0; i < n; i++) {
-        int idx = cp_idmap_get(&s->ids, world[i].id);
-        if (idx < 0) {
-            continue;
-        }
-        if (!state_ok(&world[i])) {
-            return bad(c, CP_EINVAL, "vehicle '%s': a number of its state is NaN or infinite",
-                       world[i].id);
-        }
-        s->v[idx].snap = (int)i;
-        known++;
+    for (size_t i = 0; i < m; i++) {
+        s->v[s->hbuf[i].handle].snap = (int)i; /* a handle given twice: the last counts */
     }
-    if (cap < known) {
-        *n_cmds = known;
-        cp_diag_set(&c->diag, CP_ERANGE, NULL, 0, "room for %zu commands, %zu needed", cap,
-                    known);
+    if (cap < m) {
+        *n_cmds = m;
+        cp_diag_set(&c->diag, CP_ERANGE, NULL, 0, "room for %zu commands, %zu needed", cap, m);
         return CP_ERANGE;
     }
-    s->snap = world;
-    s->nsnap = n;
+    s->snap = s->hbuf;
+    s->nsnap = m;
+    s->pos_rc = CP_OK;
+    /* the positions every tick reads: of the vehicles that broadcast or are automated */
+    for (size_t i = 0; i < m; i++) {
+        const veh *v = &s->v[s->hbuf[i].handle];
+        if (!s->hbuf[i].has_pos && (v->connected || v->kind == CP_KIND_AUTO) &&
+            v->snap == (int)i && sim_need_pos(s, s->hbuf[i].handle) != CP_OK) {
+            return pos_fail(c);
+        }
+    }
     sim_lc_table(s);
     broadcast(s, t_s - cf->run.step_s);
     int rc = CP_OK;
@@ -724,6 +808,9 @@ int cp_controller_step(cp_controller *c, double t_s, const cp_vehicle_state *wor
             rc = sim_human_tick(s, v);
         }
     }
+    if (rc == CP_OK && s->pos_rc != CP_OK) {
+        return pos_fail(c);
+    }
     if (rc != CP_OK) {
         s->snap = NULL;
         cp_diag_set(&c->diag, rc, NULL, 0, "controller: %s", cp_strerror(rc));
@@ -743,6 +830,107 @@ int cp_controller_step(cp_controller *c, double t_s, const cp_vehicle_state *wor
     }
     s->snap = NULL;
     *n_cmds = k;
+    return CP_OK;
+}
+
+int cp_controller_step(cp_controller *c, double t_s, const cp_vehicle_state *world, size_t n,
+                       cp_command *cmds, size_t cap, size_t *n_cmds) {
+    if (c == NULL) {
+        return null_handle();
+    }
+    cp_diag_clear(&c->diag);
+    int rc = step_begin(c, t_s, world, n, cmds, cap, n_cmds);
+    if (rc != CP_OK) {
+        return rc;
+    }
+    /* the known vehicles by handle; nothing changes before it is all checked */
+    sim *s = &c->s;
+    size_t m = 0;
+    for (size_t i = 0; i < n; i++) {
+        const cp_vehicle_state *w = &world[i];
+        int idx = cp_idmap_get(&s->ids, w->id);
+        if (idx < 0) {
+            continue;
+        }
+        cp_vehicle_state_h *h = &s->hbuf[m];
+        *h = (cp_vehicle_state_h){.handle = idx, .lane_index = w->lane_index,
+                                  .lane_pos_m = w->lane_pos_m, .has_pos = 1,
+                                  .x_m = w->x_m, .y_m = w->y_m,
+                                  .v_mps = w->v_mps, .a_mps2 = w->a_mps2,
+                                  .length_m = w->length_m, .has_leader = w->has_leader,
+                                  .leader_handle = w->has_leader
+                                                       ? cp_idmap_get(&s->ids, w->leader)
+                                                       : -1,
+                                  .gap_m = w->gap_m};
+        if (!state_ok(h)) {
+            return bad(c, CP_EINVAL, "vehicle '%s': a number of its state is NaN or infinite",
+                       w->id);
+        }
+        if (edge_key(s, w->lane, &h->edge_key) != CP_OK) {
+            return bad(c, CP_ENOMEM, "%s", "out of memory");
+        }
+        m++;
+    }
+    return step_world(c, t_s, m, cmds, cap, n_cmds);
+}
+
+int cp_controller_step_h(cp_controller *c, double t_s, const cp_vehicle_state_h *world,
+                         size_t n, cp_command *cmds, size_t cap, size_t *n_cmds) {
+    if (c == NULL) {
+        return null_handle();
+    }
+    cp_diag_clear(&c->diag);
+    int rc = step_begin(c, t_s, world, n, cmds, cap, n_cmds);
+    if (rc != CP_OK) {
+        return rc;
+    }
+    sim *s = &c->s;
+    size_t m = 0;
+    for (size_t i = 0; i < n; i++) {
+        const cp_vehicle_state_h *w = &world[i];
+        if (w->handle < 0 || w->handle >= s->nv) {
+            continue;
+        }
+        if (!state_ok(w)) {
+            return bad(c, CP_EINVAL, "vehicle '%s': a number of its state is NaN or infinite",
+                       s->v[w->handle].id);
+        }
+        cp_vehicle_state_h *h = &s->hbuf[m++];
+        *h = *w;
+        if (!h->has_leader || h->leader_handle >= s->nv) {
+            h->leader_handle = -1;
+        }
+        if (h->leader_handle < 0) {
+            h->leader_handle = -1;
+        }
+    }
+    return step_world(c, t_s, m, cmds, cap, n_cmds);
+}
+
+int cp_controller_set_position_fn(cp_controller *c, cp_position_fn fn, void *ctx) {
+    if (c == NULL) {
+        return null_handle();
+    }
+    cp_diag_clear(&c->diag);
+    c->s.pos_fn = fn;
+    c->s.pos_ctx = ctx;
+    return CP_OK;
+}
+
+int cp_controller_needs_position(cp_controller *c, int handle, int *needs) {
+    if (c == NULL) {
+        return null_handle();
+    }
+    cp_diag_clear(&c->diag);
+    if (needs == NULL) {
+        return bad(c, CP_EINVAL, "%s", "NULL argument");
+    }
+    *needs = 0;
+    if (handle < 0 || handle >= c->s.nv) {
+        return bad(c, CP_ENOTFOUND, "%s", "no vehicle with this handle");
+    }
+    const veh *v = &c->s.v[handle];
+    *needs = v->connected || v->kind == CP_KIND_AUTO;
     return CP_OK;
 }
 

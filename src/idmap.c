@@ -60,6 +60,21 @@ int cp_idmap_put(cp_idmap *m, const char *id, int value) {
     return CP_OK;
 }
 
+int cp_idmap_grow(cp_idmap *m) {
+    cp_idmap bigger;
+    if (cp_idmap_init(&bigger, m->cap) != CP_OK) { /* room for cap entries: twice as many */
+        return CP_ENOMEM;
+    }
+    for (size_t i = 0; i < m->cap; i++) {
+        if (m->keys[i][0] != '\0') {
+            cp_idmap_put(&bigger, m->keys[i], m->values[i]);
+        }
+    }
+    cp_idmap_free(m);
+    *m = bigger;
+    return CP_OK;
+}
+
 int cp_idmap_get(const cp_idmap *m, const char *id) {
     if (m->cap == 0 || id[0] == '\0') {
         return -1;

@@ -24,6 +24,9 @@ void cp_idmap_free(cp_idmap *m);
 ** long). */
 int cp_idmap_put(cp_idmap *m, const char *id, int value);
 
+/* Doubles the capacity (the entries kept). Returns CP_OK or CP_ENOMEM (m unchanged). */
+int cp_idmap_grow(cp_idmap *m);
+
 /* The value of id, or -1. */
 int cp_idmap_get(const cp_idmap *m, const char *id);
 

@@ -332,6 +332,26 @@ void cp_nb_sort(cp_nb_entry *e, size_t n) {
     insertion_sort(e, n);
 }
 
+void cp_nb_sort_nearly(cp_nb_entry *e, size_t n) {
+    size_t budget = 4 * n + 64, moves = 0;
+    for (size_t i = 1; i < n; i++) {
+        if (entry_cmp(&e[i], &e[i - 1]) >= 0) {
+            continue;
+        }
+        cp_nb_entry x = e[i];
+        size_t j = i;
+        for (; j > 0 && entry_cmp(&x, &e[j - 1]) < 0; j--) {
+            e[j] = e[j - 1];
+        }
+        e[j] = x;
+        moves += i - j;
+        if (moves > budget) {
+            cp_nb_sort(e, n); /* a shuffled table: still a permutation of it */
+            return;
+        }
+    }
+}
+
 /* First index whose (lane, pos) is after (lane, pos_m): lane greater, or the same lane and
 ** pos strictly greater. */
 static size_t upper_bound(const cp_nb_entry *e, size_t n, int lane, double pos_m) {

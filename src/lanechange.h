@@ -221,6 +221,11 @@ double cp_lc_yield_accel(const cp_lc_params *p, double gap_m, double need_follow
 /* Sorts a neighbour table by (lane, pos_m, id) ascending. Done once per tick. */
 void cp_nb_sort(cp_nb_entry *e, size_t n);
 
+/* The same order (the same table: the order is total), for a table built in last tick's
+** order: vehicles rarely pass each other within a tick, so an insertion sort is linear in
+** practice; past 4n + 64 moves it hands over to cp_nb_sort. */
+void cp_nb_sort_nearly(cp_nb_entry *e, size_t n);
+
 /* Finds, in lane `lane` of the sorted table e[0..n-1], the nearest vehicle ahead of pos_m
 ** and the nearest at or behind it, skipping index self (the ego itself, or -1). Two binary
 ** searches: O(log n). */

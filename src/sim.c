@@ -30,7 +30,7 @@ typedef struct loop {
     sv_sim *sumo;
     sv_vehicle *snap;         /* this tick's snapshot */
     size_t snap_cap, nsnap;
-    cp_vehicle_state *world;  /* the declared vehicles of it, for the controller */
+    cp_vehicle_state_h *world; /* the declared vehicles of it, for the controller */
     cp_command *cmds;
     size_t cmds_cap;
     char (*idbuf)[SV_ID_MAX];
@@ -44,6 +44,10 @@ typedef struct loop {
     int *snap_of;             /* per handle: index in this tick's snapshot, -1 */
     cp_nb_entry *nb;          /* this tick's declared vehicles sorted by (lane, position) */
     size_t nnb;
+    int *nb_prev;             /* the handles of last tick's nb, in its order */
+    size_t nnb_prev;
+    long *nb_tick;            /* per handle: the tick it was last put in nb */
+    long tick;
     cp_gui_view gui;          /* --gui: the sumo-gui view (sim_gui.h) */
 } loop;
 
@@ -66,8 +70,10 @@ static double now_s(void) {
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* Applies one command in the order cavplatoon.h prescribes. */
-static int apply(loop *s, const cp_command *c) {
+/* Applies one command in the order cavplatoon.h prescribes; k is the vehicle's entry in
+** the last snapshot (the speed is sent by it, without an id lookup of ours), -1 when the
+** snapshot is older than the last step. */
+static int apply(loop *s, const cp_command *c, long k) {
     int rc = CP_OK;
     const char *id = c->id;
     if (c->flags & CP_CMD_TYPE) {
@@ -114,8 +120,30 @@ static int apply(loop *s, const cp_command *c) {
         rc = sv_change_lane(s->sumo, id, c->lane_index, c->lane_hold_s);
     }
     if (rc == CP_OK && (c->flags & CP_CMD_SPEED)) {
-        rc = sv_set_speed(s->sumo, id, c->v_mps);
+        rc = k >= 0 ? sv_set_speed_k(s->sumo, (size_t)k, c->v_mps)
+                    : sv_set_speed(s->sumo, id, c->v_mps);
     }
+    return rc;
+}
+
+/* Snapshots name vehicle `id` by the controller's handle h, and read its position every tick
+** only when the controller reads it every tick (the others' on request: position()). */
+static int bind(loop *s, const char *id, int h) {
+    int needs = 1;
+    cp_controller_needs_position(s->ctl, h, &needs);
+    return sv_bind(s->sumo, id, h, needs);
+}
+
+/* cp_position_fn: the position of a vehicle the snapshot left out (a radar's target). */
+static int position(void *ctx, int handle, double *x_m, double *y_m) {
+    loop *s = ctx;
+    if (handle < 0 || handle >= s->hcap || s->snap_of[handle] < 0) {
+        return CP_EINVAL;
+    }
+    size_t k = (size_t)s->snap_of[handle];
+    int rc = sv_position(s->sumo, s->snap, k);
+    *x_m = s->snap[k].x_m;
+    *y_m = s->snap[k].y_m;
     return rc;
 }
 
@@ -166,6 +194,8 @@ static int insert_fleet(loop *s, cp_diag *d) {
         } else if (e->handle < 0 || e->handle >= s->hcap ||
                    cp_idmap_put(&s->ids, e->id, e->handle) != CP_OK) {
             rc = cp_diag_set(d, CP_ERR, NULL, 0, "fleet handle %d out of range", e->handle);
+        } else if ((rc = bind(s, e->id, e->handle)) != CP_OK) {
+            rc = sumo_fail(s, rc, "bind", d);
         }
     }
     free(len);
@@ -222,7 +252,7 @@ static int after_step(loop *s, double t_s, cp_diag *d) {
         }
         int automated = 0;
         for (size_t k = 0; k < nc; k++) {
-            if ((rc = apply(s, &s->cmds[k])) != CP_OK) {
+            if ((rc = apply(s, &s->cmds[k], -1)) != CP_OK) {
                 return sumo_fail(s, rc, "cannot configure a departed vehicle", d);
             }
             /* an automated vehicle departs in ACC (sumo-cacc too), the others not */
@@ -233,8 +263,13 @@ static int after_step(loop *s, double t_s, cp_diag *d) {
             return sumo_fail(s, rc, "cannot configure a departed vehicle", d);
         }
         if (h >= 0 && h < s->hcap) {
-            if (cp_idmap_get(&s->ids, id) < 0 && cp_idmap_put(&s->ids, id, h) != CP_OK) {
-                return cp_diag_set(d, CP_ENOMEM, NULL, 0, "id map full");
+            if (cp_idmap_get(&s->ids, id) < 0) {
+                if (cp_idmap_put(&s->ids, id, h) != CP_OK) {
+                    return cp_diag_set(d, CP_ENOMEM, NULL, 0, "id map full");
+                }
+                if ((rc = bind(s, id, h)) != CP_OK) {
+                    return sumo_fail(s, rc, "bind", d);
+                }
             }
             s->driving[h] = 1;
         }
@@ -299,23 +334,38 @@ static int check_vtypes(loop *s, cp_diag *d) {
     return rc == CP_OK ? CP_OK : ctl_fail(s, rc, d);
 }
 
+/* Puts handle h in this tick's table, when present and not in it yet. */
+static void table_add(loop *s, int h) {
+    if (!s->driving[h] || s->snap_of[h] < 0 || s->nb_tick[h] == s->tick) {
+        return;
+    }
+    s->nb_tick[h] = s->tick;
+    const sv_vehicle *sn = &s->snap[s->snap_of[h]];
+    cp_nb_entry *e = &s->nb[s->nnb++];
+    memset(e, 0, sizeof *e);
+    e->lane = sn->lane_index;
+    e->pos_m = sn->lane_pos_m;
+    e->length_m = sn->length_m;
+    e->id = h;
+}
+
 /* This tick's declared vehicles present, sorted by (lane index, position), the handle as
-** tie-break (the controller's own table has the same order). */
+** tie-break (the controller's own table has the same order); built in last tick's order,
+** which is nearly sorted. */
 static void table(loop *s) {
     s->nnb = 0;
-    for (int h = 0; h < s->hcap; h++) {
-        if (!s->driving[h] || s->snap_of[h] < 0) {
-            continue;
-        }
-        const sv_vehicle *sn = &s->snap[s->snap_of[h]];
-        cp_nb_entry *e = &s->nb[s->nnb++];
-        memset(e, 0, sizeof *e);
-        e->lane = sn->lane_index;
-        e->pos_m = sn->lane_pos_m;
-        e->length_m = sn->length_m;
-        e->id = h;
+    s->tick++;
+    for (size_t k = 0; k < s->nnb_prev; k++) {
+        table_add(s, s->nb_prev[k]);
     }
-    cp_nb_sort(s->nb, s->nnb);
+    for (int h = 0; h < s->hcap; h++) {
+        table_add(s, h);
+    }
+    cp_nb_sort_nearly(s->nb, s->nnb);
+    for (size_t k = 0; k < s->nnb; k++) {
+        s->nb_prev[k] = s->nb[k].id;
+    }
+    s->nnb_prev = s->nnb;
 }
 
 /* Every vehicle's leader from this tick's neighbour table (sorted by lane index and
@@ -329,14 +379,14 @@ static int leaders_from_table(loop *s, cp_diag *d) {
         sv_vehicle *me = &s->snap[s->snap_of[s->nb[k].id]];
         const cp_nb_entry *next = k + 1 < s->nnb ? &s->nb[k + 1] : NULL;
         const sv_vehicle *ld = next != NULL ? &s->snap[s->snap_of[next->id]] : NULL;
-        if (ld != NULL && next->lane == s->nb[k].lane && strcmp(ld->lane, me->lane) == 0) {
+        if (ld != NULL && next->lane == s->nb[k].lane && ld->lane_key == me->lane_key) {
             double gap = ld->lane_pos_m - ld->length_m - me->lane_pos_m;
             me->has_leader = gap <= range;
             me->gap_m = me->has_leader ? gap : INFINITY;
-            snprintf(me->leader, sizeof me->leader, "%s", me->has_leader ? ld->id : "");
+            me->leader_user = me->has_leader ? next->id : -1;
             continue;
         }
-        int rc = sv_leader(s->sumo, me->id, range, me);
+        int rc = sv_leader_k(s->sumo, s->snap, (size_t)s->snap_of[s->nb[k].id], range);
         if (rc != CP_OK) {
             return sumo_fail(s, rc, "leader", d);
         }
@@ -437,7 +487,8 @@ static int tick(loop *s, double t_s, cp_diag *d) {
     ** manoeuvres: then a vehicle may sit on two lanes, which only getLeader knows. */
     int sumo_leaders = c->lc.duration_s > 0.0;
     int rc = sv_snapshot(s->sumo, s->snap, s->snap_cap, &n, c->sensors.radar_max_range_m,
-                         sumo_leaders);
+                         (sumo_leaders ? SV_SNAP_LEADERS : 0) | SV_SNAP_NO_STRINGS |
+                             SV_SNAP_BOUND_POSITIONS);
     if (rc != CP_OK) {
         return sumo_fail(s, rc, "snapshot", d);
     }
@@ -446,8 +497,8 @@ static int tick(loop *s, double t_s, cp_diag *d) {
         s->snap_of[h] = -1;
     }
     for (size_t i = 0; i < n; i++) {
-        int h = cp_idmap_get(&s->ids, s->snap[i].id);
-        if (h >= 0) {
+        int h = s->snap[i].user; /* sv_bind: the controller's handle */
+        if (h >= 0 && h < s->hcap) {
             s->snap_of[h] = (int)i;
         }
     }
@@ -464,29 +515,32 @@ static int tick(loop *s, double t_s, cp_diag *d) {
             continue;
         }
         const sv_vehicle *sn = &s->snap[s->snap_of[h]];
-        cp_vehicle_state *w = &s->world[nw++];
-        memcpy(w->id, sn->id, sizeof w->id);
-        memcpy(w->lane, sn->lane, sizeof w->lane);
+        cp_vehicle_state_h *w = &s->world[nw++];
+        w->handle = h;
+        w->edge_key = sn->edge_key;
         w->lane_index = sn->lane_index;
         w->lane_pos_m = sn->lane_pos_m;
+        w->has_pos = sn->has_pos;
         w->x_m = sn->x_m;
         w->y_m = sn->y_m;
         w->v_mps = sn->v_mps;
         w->a_mps2 = sn->a_mps2;
         w->length_m = sn->length_m;
         w->has_leader = sn->has_leader;
-        memcpy(w->leader, sn->leader, sizeof w->leader);
+        w->leader_handle = sn->leader_user;
         w->gap_m = sn->gap_m;
     }
     double t1 = c->run.profile ? now_s() : 0.0;
     size_t nc = 0;
-    rc = cp_controller_step(s->ctl, t_s, s->world, nw, s->cmds, s->cmds_cap, &nc);
+    rc = cp_controller_step_h(s->ctl, t_s, s->world, nw, s->cmds, s->cmds_cap, &nc);
     if (rc != CP_OK) {
         return ctl_fail(s, rc, d);
     }
     double t2 = c->run.profile ? now_s() : 0.0;
     for (size_t k = 0; k < nc; k++) {
-        if ((rc = apply(s, &s->cmds[k])) != CP_OK) {
+        int h = s->cmds[k].handle;
+        long at = h >= 0 && h < s->hcap ? s->snap_of[h] : -1;
+        if ((rc = apply(s, &s->cmds[k], at)) != CP_OK) {
             return sumo_fail(s, rc, "command", d);
         }
     }
@@ -515,9 +569,11 @@ static int loop_setup(loop *s, cp_diag *d) {
     s->driving = calloc((size_t)s->hcap + 1, 1);
     s->snap_of = calloc((size_t)s->hcap + 1, sizeof *s->snap_of);
     s->nb = calloc((size_t)s->hcap + 1, sizeof *s->nb);
+    s->nb_prev = calloc((size_t)s->hcap + 1, sizeof *s->nb_prev);
+    s->nb_tick = calloc((size_t)s->hcap + 1, sizeof *s->nb_tick);
     if (s->snap == NULL || s->world == NULL || s->cmds == NULL || s->idbuf == NULL ||
         s->coll == NULL || s->coll_info == NULL || s->driving == NULL || s->snap_of == NULL ||
-        s->nb == NULL || cp_idmap_init(&s->ids, (size_t)s->hcap + 4096) != CP_OK) {
+        s->nb == NULL || s->nb_prev == NULL || s->nb_tick == NULL || cp_idmap_init(&s->ids, (size_t)s->hcap + 4096) != CP_OK) {
         return cp_diag_set(d, CP_ENOMEM, NULL, 0, "out of memory");
     }
     return CP_OK;
@@ -536,6 +592,8 @@ static void loop_free(loop *s) {
     free(s->driving);
     free(s->snap_of);
     free(s->nb);
+    free(s->nb_prev);
+    free(s->nb_tick);
     cp_idmap_free(&s->ids);
 }
 
@@ -546,6 +604,9 @@ int cp_sim_run(const cp_config *cfg, const cp_sim_opts *o, cp_run_result *r, cp_
     int rc = cp_ctl_create_cfg(&s.ctl, cfg, o->out_dir, o->trace, d);
     if (rc == CP_OK) {
         rc = loop_setup(&s, d);
+    }
+    if (rc == CP_OK) {
+        cp_controller_set_position_fn(s.ctl, position, &s);
     }
     if (rc != CP_OK) {
         goto done;

@@ -66,11 +66,11 @@ static int conn_lower_bound(const sim *s, double x_m) {
 ** range (s->conn is sorted by x). */
 static int gather_candidates(sim *s, const veh *e, double t_state_s) {
     const cp_v2v_params *vp = &s->cfg->v2v;
-    const cp_vehicle_state *me = &s->snap[e->snap];
+    const cp_vehicle_state_h *me = &s->snap[e->snap];
     int n = 0;
     for (int k = conn_lower_bound(s, me->x_m - vp->range_m); k < s->nconn; k++) {
         int j = s->conn[k];
-        const cp_vehicle_state *o = &s->snap[s->v[j].snap];
+        const cp_vehicle_state_h *o = &s->snap[s->v[j].snap];
         if (o->x_m > me->x_m + vp->range_m) {
             break;
         }
@@ -115,7 +115,10 @@ static cp_verdict classify(sim *s, veh *e, int r, int t, double t_state_s, int *
     if (s->svis.perfect) {
         verdict = cp_svis_target_perfect(st, true_sender, t_state_s);
     } else {
-        const cp_vehicle_state *me = &s->snap[e->snap], *tg = &s->snap[s->v[t].snap];
+        if (sim_need_pos(s, t) != CP_OK) {
+            return CP_VERDICT_UNKNOWN; /* the step fails (s->pos_rc) */
+        }
+        const cp_vehicle_state_h *me = &s->snap[e->snap], *tg = &s->snap[s->v[t].snap];
         cp_svis_radar radar;
         cp_svis_radar_measure(&radar, &s->svis, tg->x_m - me->x_m, tg->y_m - me->y_m,
                               tg->v_mps - me->v_mps, &e->radar);
@@ -168,7 +171,7 @@ int sim_cav_tick(sim *s, veh *v, double t_s) {
     const cp_config *c = s->cfg;
     const cp_functionality func = (cp_functionality)v->func;
     const double dt = c->run.step_s, t_state = t_s - dt;
-    const cp_vehicle_state *me = &s->snap[v->snap];
+    const cp_vehicle_state_h *me = &s->snap[v->snap];
     if (!v->started) {
         /* steady state at the speed it entered with */
         sim_cav_depart(s, v, me->v_mps);
@@ -178,11 +181,11 @@ int sim_cav_tick(sim *s, veh *v, double t_s) {
     ** where lanes end or begin (issue 18; a change made in the very tick of an edge
     ** crossing is not counted) */
     if (v->last_lane >= 0 && me->lane_index != v->last_lane &&
-        sim_same_edge(me->lane, v->last_lane_id)) {
+        me->edge_key == v->last_edge) {
         v->lane_changes++;
     }
     v->last_lane = me->lane_index;
-    snprintf(v->last_lane_id, sizeof v->last_lane_id, "%s", me->lane);
+    v->last_edge = me->edge_key;
     if (v->commanded) {
         double err = fabs(me->v_mps - v->v_cmd_mps);
         if (err > s->res->speed_tracking_max_error_mps) {
@@ -193,16 +196,16 @@ int sim_cav_tick(sim *s, veh *v, double t_s) {
     /* radar targets: the predecessor, and the predecessor's predecessor */
     int front = -1, second = -1;
     if (me->has_leader && me->gap_m <= c->sensors.radar_max_range_m) {
-        front = sim_index(s, me->leader);
+        front = me->leader_handle;
         if (front >= 0 && s->v[front].snap < 0) {
             front = -1;
         }
     }
     if (front >= 0) {
-        const cp_vehicle_state *f = &s->snap[s->v[front].snap];
+        const cp_vehicle_state_h *f = &s->snap[s->v[front].snap];
         double dist = me->gap_m + f->length_m + f->gap_m;
         if (f->has_leader && dist <= c->sensors.radar_max_range_m) {
-            second = sim_index(s, f->leader);
+            second = f->leader_handle;
             if (second >= 0 && s->v[second].snap < 0) {
                 second = -1;
             }
@@ -236,7 +239,7 @@ int sim_cav_tick(sim *s, veh *v, double t_s) {
 
     in.leader.found = 0;
     if (front >= 0) {
-        const cp_vehicle_state *f = &s->snap[s->v[front].snap];
+        const cp_vehicle_state_h *f = &s->snap[s->v[front].snap];
         in.leader.found = 1;
         in.leader_id = front;
         in.leader.gap_m = me->gap_m + c->sensors.radar_range_sd_m * cp_rng_normal(&v->radar);

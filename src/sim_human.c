@@ -73,11 +73,11 @@ int sim_human_depart(sim *s, veh *v) {
 
 /* The leader of v this tick (vehicle index), or -1. */
 static int leader_of(const sim *s, const veh *v) {
-    const cp_vehicle_state *me = &s->snap[v->snap];
+    const cp_vehicle_state_h *me = &s->snap[v->snap];
     if (!me->has_leader) {
         return -1;
     }
-    int li = sim_index(s, me->leader);
+    int li = me->leader_handle;
     return li >= 0 && s->v[li].snap >= 0 ? li : -1;
 }
 
@@ -95,7 +95,7 @@ int sim_human_tick(sim *s, veh *v) {
         v->cmd.tau_s = v->tau_s;
         return CP_OK;
     }
-    const cp_vehicle_state *me = &s->snap[v->snap];
+    const cp_vehicle_state_h *me = &s->snap[v->snap];
     cp_human_input in = {.has_leader = li >= 0, .exact = exact};
     if (li >= 0) {
         in.gap_m = me->gap_m;

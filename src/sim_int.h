@@ -81,15 +81,16 @@ typedef struct veh {
     int ramp;                  /* a ramp vehicle of a site (keeps its ramp type) */
     cp_lc_state lc;            /* CAVu-LC */
     int last_lane;             /* lane index at the previous tick, -1 before the first */
-    char last_lane_id[CP_ID_MAX]; /* and its lane id (an index change from one edge to the
-                                  ** next is no lane change) */
+    int last_edge;             /* and its edge key (an index change from one edge to the
+                               ** next is no lane change) */
     int lane_changes;          /* lane changes carried out */
     int lc_requests;           /* lane changes requested */
     long lc_unsafe_ticks;      /* ticks with an eligible lane whose gap MOBIL found unsafe */
     sim_lc_event lc_ev[2];     /* open blocking events, left and right (sim_lc.c) */
+    long nb_tick;              /* sim.nb_tick when it was last put in the table */
     int lc_seen;               /* sim_lc_tick ran before for this vehicle */
     int lc_seen_lane;          /* lane index at its previous call */
-    char lc_seen_lane_id[CP_ID_MAX]; /* and its lane id (the edge must be the same) */
+    int lc_seen_edge;          /* and its edge key (the edge must be the same) */
     double lc_join_s;          /* time of the last lane change, while waiting for CACC [s] */
     int lc_joining;            /* 1: changed lanes and not yet in CACC/CACCu (10 s limit);
                                ** 2: platooning since the change */
@@ -116,8 +117,15 @@ typedef struct sim {
     char (*vtype_ids)[CP_ID_MAX]; /* the scenario's vTypes (cp_controller_check_vtypes) */
     size_t n_vtypes;
     cp_profile *profiles;
-    const cp_vehicle_state *snap; /* the client's world state, during a tick only */
+    const cp_vehicle_state_h *snap; /* the client's world state, during a tick only */
     size_t nsnap;
+    cp_vehicle_state_h *hbuf; /* cp_controller_step: its world state by handles */
+    size_t hbuf_cap;
+    cp_idmap edges;           /* and its edges (lane ids without "_<index>") -> edge keys */
+    cp_position_fn pos_fn;    /* positions left out of the world state, on request */
+    void *pos_ctx;
+    int pos_rc;               /* the first failure of pos_fn in this tick, CP_OK */
+    int pos_failed;           /* and the vehicle it was for */
     int *conn;          /* connected vehicles present this tick, sorted by x */
     int nconn;
     cp_svis_cand *cands; /* scratch for one SVIS step */
@@ -136,6 +144,9 @@ typedef struct sim {
     cp_nb_entry *nb;    /* this tick's vehicles sorted by (lane, position) */
     size_t nnb;
     int *nb_of;         /* vehicle index -> position in nb, -1 when absent */
+    int *nb_prev;       /* the vehicle indices of last tick's nb, in its order */
+    size_t nnb_prev;
+    long nb_tick;       /* sim_lc_table calls */
     cp_mobil_idm mobil_idm;
     double platoon_time[SIM_MAX_PLATOON + 1]; /* CACC CAV-time by platoon size [s] */
     FILE *lc_events;    /* lc_blocked.csv (sim_lc.c) */
@@ -169,14 +180,8 @@ int sim_vtypes_policy(sim *s, veh *v, double tau_s, double min_gap_m, cp_diag *d
 ** step; 1 when it did not list them). */
 int sim_has_vtype(const sim *s, const char *type);
 
-/* 1 when SUMO lane ids a and b ("<edge>_<index>") are on the same edge. */
-int sim_same_edge(const char *a, const char *b);
-
 /* Sets the FCD parameters ctrl/ctrl_id and the colour of v for mode ctrl (as a command). */
 int sim_set_ctrl(sim *s, veh *v, cp_ctrl ctrl);
-
-/* Index in s->v of the vehicle the snapshot names `id`, or -1. */
-int sim_index(const sim *s, const char *id);
 
 /* One automated vehicle's tick: targets, SVIS, planner, powertrain, speed command.
 ** t_s is Simulation.getTime() (see sim.c tick()). */
@@ -220,5 +225,10 @@ void sim_lc_flush(sim *s);
 
 /* Closes lc_blocked.csv, checked (cp_rundir_close); CP_OK when it is not open. */
 int sim_lc_close(sim *s, cp_diag *d);
+
+/* Makes sure the world state of vehicle i (present this tick) has its position, asking the
+** client's position function (cp_controller_set_position_fn); a failure is kept in
+** s->pos_rc and fails the step. Returns CP_OK or that failure. */
+int sim_need_pos(sim *s, int i);
 
 #endif

@@ -190,28 +190,46 @@ static void tally_platoon(sim *s, int members, double dt_s) {
     s->platoon_time[size] += members * dt_s;
 }
 
+/* Puts vehicle i in this tick's table, when present and not in it yet. */
+static void table_add(sim *s, int i) {
+    veh *v = &s->v[i];
+    if (v->state != VEH_DRIVING || v->snap < 0 || v->nb_tick == s->nb_tick) {
+        return;
+    }
+    v->nb_tick = s->nb_tick;
+    const cp_vehicle_state_h *sn = &s->snap[v->snap];
+    cp_nb_entry *e = &s->nb[s->nnb++];
+    e->lane = sn->lane_index;
+    e->pos_m = sn->lane_pos_m;
+    e->v_mps = sn->v_mps;
+    e->length_m = sn->length_m;
+    e->connected = v->connected;
+    e->automated = v->kind == CP_KIND_AUTO;
+    e->id = i;
+}
+
 void sim_lc_table(sim *s) {
     s->nnb = 0;
+    s->nb_tick++;
     for (int i = 0; i < s->nv; i++) {
         veh *v = &s->v[i];
         s->nb_of[i] = -1;
         /* V2V yield requests reach their follower one tick after they were sent */
         v->lc_yield_now = v->lc_yield_req;
         v->lc_yield_req = 0;
-        if (v->state != VEH_DRIVING || v->snap < 0) {
-            continue;
-        }
-        const cp_vehicle_state *sn = &s->snap[v->snap];
-        cp_nb_entry *e = &s->nb[s->nnb++];
-        e->lane = sn->lane_index;
-        e->pos_m = sn->lane_pos_m;
-        e->v_mps = sn->v_mps;
-        e->length_m = sn->length_m;
-        e->connected = v->connected;
-        e->automated = v->kind == CP_KIND_AUTO;
-        e->id = i;
     }
-    cp_nb_sort(s->nb, s->nnb);
+    /* last tick's order first, then the newcomers: nearly sorted already */
+    for (size_t k = 0; k < s->nnb_prev; k++) {
+        table_add(s, s->nb_prev[k]);
+    }
+    for (int i = 0; i < s->nv; i++) {
+        table_add(s, i);
+    }
+    cp_nb_sort_nearly(s->nb, s->nnb);
+    for (size_t k = 0; k < s->nnb; k++) {
+        s->nb_prev[k] = s->nb[k].id;
+    }
+    s->nnb_prev = s->nnb;
     for (size_t k = 0; k < s->nnb; k++) {
         s->nb_of[s->nb[k].id] = (int)k;
     }
@@ -374,12 +392,12 @@ int sim_lc_tick(sim *s, veh *e, double t_s) {
                         &s->mobil_idm);
         lanes[j].leader_sensed = e->svis[roles[j]].target >= 0;
     }
-    const char *lane_id = s->snap[e->snap].lane;
+    int edge = s->snap[e->snap].edge_key;
     int changed = e->lc_seen && me->lane != e->lc_seen_lane &&
-                  sim_same_edge(lane_id, e->lc_seen_lane_id); /* not an edge crossing */
+                  edge == e->lc_seen_edge; /* not an edge crossing */
     e->lc_seen = 1;
     e->lc_seen_lane = me->lane;
-    snprintf(e->lc_seen_lane_id, sizeof e->lc_seen_lane_id, "%s", lane_id);
+    e->lc_seen_edge = edge;
     cp_lc_observe(&e->lc, changed);
     track_join(s, e, changed, t_s);
     cp_lc_decision dec = cp_lc_decide(&c->lc, &e->lc, lanes, t_s);

@@ -154,10 +154,3 @@ int sim_vtypes_policy(sim *s, veh *v, double tau_s, double min_gap_m, cp_diag *d
     }
     return CP_OK;
 }
-
-int sim_same_edge(const char *a, const char *b) {
-    const char *ua = strrchr(a, '_'), *ub = strrchr(b, '_');
-    size_t na = ua != NULL ? (size_t)(ua - a) : strlen(a);
-    size_t nb = ub != NULL ? (size_t)(ub - b) : strlen(b);
-    return na == nb && strncmp(a, b, na) == 0;
-}

@@ -430,13 +430,198 @@ static void two_instances(void **state) {
     free(lb);
 }
 
+/* The stand-in world as cp_controller_step_h sees it: by handles, the positions of the
+** vehicles that do not need them every tick left out (has_pos = 0), given on request. */
+typedef struct hctx {
+    world *w;
+    int calls;       /* position requests */
+    int bad_calls;   /* requests for a vehicle whose position was given */
+    int given[MAXV]; /* per handle: has_pos = 1 this tick */
+} hctx;
+
+static int hpos(void *ctx, int handle, double *x_m, double *y_m) {
+    hctx *h = ctx;
+    h->calls++;
+    for (size_t i = 0; i < h->w->n; i++) {
+        if (h->w->fleet[i].handle == handle && h->w->present[i]) {
+            h->bad_calls += h->given[handle];
+            *x_m = h->w->st[i].x_m;
+            *y_m = h->w->st[i].y_m;
+            return CP_OK;
+        }
+    }
+    return CP_ENOTFOUND;
+}
+
+static size_t world_present_h(cp_controller *c, world *w, hctx *h, cp_vehicle_state_h *out) {
+    cp_vehicle_state now[MAXV];
+    size_t k = 0;
+    world_present(w, now);
+    for (size_t i = 0; i < w->n; i++) {
+        if (!w->present[i]) {
+            continue;
+        }
+        const cp_vehicle_state *s = &now[k];
+        int handle = w->fleet[i].handle, needs = -1, lh = -1;
+        assert_int_equal(cp_controller_needs_position(c, handle, &needs), CP_OK);
+        assert_true(needs == 0 || needs == 1);
+        for (size_t j = 0; s->has_leader && j < w->n; j++) {
+            if (strcmp(w->fleet[j].id, s->leader) == 0) {
+                lh = w->fleet[j].handle;
+            }
+        }
+        h->given[handle] = needs;
+        out[k] = (cp_vehicle_state_h){.handle = handle, .edge_key = 7,
+                                      .lane_index = s->lane_index,
+                                      .lane_pos_m = s->lane_pos_m, .has_pos = needs,
+                                      .x_m = needs ? s->x_m : NAN,
+                                      .y_m = needs ? s->y_m : NAN, .v_mps = s->v_mps,
+                                      .a_mps2 = s->a_mps2, .length_m = s->length_m,
+                                      .has_leader = s->has_leader, .leader_handle = lh,
+                                      .gap_m = s->gap_m};
+        k++;
+    }
+    return k;
+}
+
+/* cp_controller_step_h gives the same commands and summary as cp_controller_step, with
+** the humans' positions only on request. */
+static void handles_as_ids(void **state) {
+    (void)state;
+    const int ticks = 200;
+    size_t cap = (size_t)ticks * MAXV;
+    cp_command *by_id = calloc(cap, sizeof *by_id), *by_h = calloc(cap, sizeof *by_h);
+    size_t n_id = run_alone(ticks, by_id);
+    cp_controller *c = make();
+    world *w = calloc(1, sizeof *w);
+    hctx h = {.w = w};
+    world_init(c, w);
+    world_depart(c, w, 0.1);
+    assert_int_equal(cp_controller_set_position_fn(c, hpos, &h), CP_OK);
+    size_t nh = 0;
+    int humans = 0, needing = 0;
+    for (int k = 0; k < ticks; k++) {
+        cp_vehicle_state_h now[MAXV];
+        cp_command cmds[MAXV];
+        size_t n = world_present_h(c, w, &h, now), nc = 0;
+        for (size_t i = 0; i < n; i++) {
+            humans += !now[i].has_pos;
+            needing += now[i].has_pos;
+        }
+        assert_int_equal(cp_controller_step_h(c, w->t_s, now, n, cmds, MAXV, &nc), CP_OK);
+        world_apply(w, cmds, nc);
+        memcpy(by_h + nh, cmds, nc * sizeof *cmds);
+        nh += nc;
+        world_move(w, 0.1);
+        w->t_s += 0.1;
+    }
+    assert_true(humans > 0 && needing > 0);
+    assert_true(h.calls > 0);        /* radar targets among the humans */
+    assert_int_equal(h.bad_calls, 0); /* never for a position it was given */
+    assert_int_equal(nh, n_id);
+    for (size_t i = 0; i < n_id; i++) {
+        assert_memory_equal(&by_h[i], &by_id[i], sizeof by_h[i]);
+    }
+    /* the summary too (run_alone's controller is gone: a second one by ids) */
+    cp_controller *r = make();
+    world *wr = calloc(1, sizeof *wr);
+    world_init(r, wr);
+    world_depart(r, wr, 0.1);
+    for (int k = 0; k < ticks; k++) {
+        world_tick(r, wr, 0.1, NULL, NULL);
+    }
+    size_t la = 0, lb = 0;
+    assert_int_equal(cp_controller_finish(c, w->t_s, ticks + 1, 0, 0), CP_OK);
+    assert_int_equal(cp_controller_finish(r, wr->t_s, ticks + 1, 0, 0), CP_OK);
+    cp_controller_summary_json(c, NULL, 0, &la);
+    cp_controller_summary_json(r, NULL, 0, &lb);
+    char *sa = malloc(la), *sb = malloc(lb);
+    assert_int_equal(cp_controller_summary_json(c, sa, la, &la), CP_OK);
+    assert_int_equal(cp_controller_summary_json(r, sb, lb, &lb), CP_OK);
+    assert_string_equal(sa, sb);
+    free(sa);
+    free(sb);
+    cp_controller_destroy(c);
+    cp_controller_destroy(r);
+    free(w);
+    free(wr);
+    free(by_id);
+    free(by_h);
+}
+
+/* Bad input of the handle path: positions missing without a position function, one that
+** fails, NaN, unknown handles and leaders, and the position query. */
+static void handles_bad_input(void **state) {
+    (void)state;
+    cp_controller *c = make();
+    world *w = calloc(1, sizeof *w);
+    hctx h = {.w = w};
+    world_init(c, w);
+    world_depart(c, w, 0.1);
+    cp_vehicle_state_h now[MAXV + 2];
+    cp_command cmds[MAXV];
+    size_t n = world_present_h(c, w, &h, now), nc = 0;
+    int needs = -1, auto_h = -1, human_h = -1;
+    assert_int_equal(cp_controller_needs_position(c, -1, &needs), CP_ENOTFOUND);
+    assert_int_equal(cp_controller_needs_position(c, MAXV * 10, &needs), CP_ENOTFOUND);
+    assert_int_equal(cp_controller_needs_position(c, 0, NULL), CP_EINVAL);
+    assert_int_equal(cp_controller_needs_position(NULL, 0, &needs), CP_EINVAL);
+    assert_int_equal(cp_controller_set_position_fn(NULL, hpos, &h), CP_EINVAL);
+    for (size_t i = 0; i < n; i++) {
+        if (now[i].has_pos && auto_h < 0 && strncmp(w->fleet[i].type, "CAV", 3) == 0) {
+            auto_h = (int)i;
+        }
+        if (!now[i].has_pos && human_h < 0) {
+            human_h = (int)i;
+        }
+    }
+    assert_true(auto_h >= 0 && human_h >= 0);
+    /* no position function: a vehicle that needs its position every tick fails the step */
+    now[auto_h].has_pos = 0;
+    assert_int_equal(cp_controller_step_h(c, w->t_s, now, n, cmds, MAXV, &nc), CP_EINVAL);
+    assert_non_null(strstr(cp_controller_errmsg(c), w->fleet[auto_h].id));
+    assert_non_null(strstr(cp_controller_errmsg(c), "position"));
+    now[auto_h].has_pos = 1;
+    /* a position given is checked; one left out is not */
+    now[auto_h].x_m = NAN;
+    assert_int_equal(cp_controller_step_h(c, w->t_s, now, n, cmds, MAXV, &nc), CP_EINVAL);
+    now[auto_h].x_m = w->st[auto_h].x_m;
+    assert_true(isnan(now[human_h].x_m));
+    /* a function that fails: the step fails with its status, naming the vehicle */
+    assert_int_equal(cp_controller_set_position_fn(c, hpos, &h), CP_OK);
+    w->present[auto_h] = 0; /* hpos no longer finds it */
+    now[auto_h].has_pos = 0;
+    assert_int_equal(cp_controller_step_h(c, w->t_s, now, n, cmds, MAXV, &nc), CP_ENOTFOUND);
+    assert_non_null(strstr(cp_controller_errmsg(c), w->fleet[auto_h].id));
+    w->present[auto_h] = 1;
+    now[auto_h].has_pos = 1;
+    /* unknown handles are ignored, an unknown leader is no leader */
+    now[n] = now[0];
+    now[n].handle = MAXV * 10;
+    now[n].v_mps = NAN; /* not looked at */
+    now[n + 1] = now[0];
+    now[n + 1].handle = -3;
+    now[1].has_leader = 1;
+    now[1].leader_handle = 1 << 20;
+    now[1].gap_m = 30.0;
+    assert_int_equal(cp_controller_step_h(c, w->t_s, now, n + 2, cmds, MAXV, &nc), CP_OK);
+    assert_true(nc > 0 && nc <= n);
+    assert_int_equal(cp_controller_step_h(c, w->t_s, NULL, 2, cmds, MAXV, &nc), CP_EINVAL);
+    assert_int_equal(cp_controller_step_h(NULL, w->t_s, now, n, cmds, MAXV, &nc), CP_EINVAL);
+    assert_int_equal(cp_controller_step_h(c, w->t_s, now, n, cmds, 1, &nc), CP_ERANGE);
+    assert_int_equal(nc, n);
+    cp_controller_destroy(c);
+    free(w);
+}
+
 int main(void) {
     const char *src = getenv("CP_SOURCE_DIR");
     snprintf(config_path, sizeof config_path, "%s/configs/default.ini", src ? src : ".");
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(null_handles),     cmocka_unit_test(bad_configuration),
         cmocka_unit_test(config_and_fleet), cmocka_unit_test(bad_input),
-        cmocka_unit_test(two_instances),
+        cmocka_unit_test(two_instances),    cmocka_unit_test(handles_as_ids),
+        cmocka_unit_test(handles_bad_input),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -268,6 +268,48 @@ static cp_nb_hit brute(const cp_nb_entry *e, int n, int lane, double q, int self
     return h;
 }
 
+/* cp_nb_sort_nearly gives cp_nb_sort's table: from last tick's order with a few vehicles
+** moved (the insertion sort), and from a shuffled table (its hand-over). */
+static void test_sort_nearly(void **state) {
+    (void)state;
+    enum { MAXN = 600 };
+    static cp_nb_entry a[MAXN], b[MAXN];
+    cp_rng rng;
+    cp_rng_seed(&rng, 23, cp_rng_stream(CP_RNG_TEST, 2));
+    for (int trial = 0; trial < 300; trial++) {
+        int n = (int)(cp_rng_u01(&rng) * MAXN);
+        int coarse = trial % 4 == 0; /* ties broken by id */
+        for (int i = 0; i < n; i++) {
+            a[i].lane = (int)(cp_rng_u01(&rng) * 4);
+            a[i].pos_m = cp_rng_uniform(&rng, 0, coarse ? 40 : 3000);
+            if (coarse) {
+                a[i].pos_m = floor(a[i].pos_m);
+            }
+            a[i].id = i;
+            a[i].length_m = 5;
+        }
+        cp_nb_sort(a, (size_t)n);
+        /* the next tick: everyone moves on a little, some change lanes or are new */
+        int kind = trial % 3; /* 0: small moves, 1: lane changes, 2: shuffled */
+        for (int i = 0; i < n; i++) {
+            a[i].pos_m += cp_rng_uniform(&rng, 0, kind == 0 ? 3.0 : 1.0);
+            if (kind == 1 && cp_rng_u01(&rng) < 0.05) {
+                a[i].lane = (int)(cp_rng_u01(&rng) * 4);
+            }
+        }
+        for (int i = 0; kind == 2 && i + 1 < n; i++) {
+            int j = i + (int)(cp_rng_u01(&rng) * (n - i));
+            cp_nb_entry t = a[i];
+            a[i] = a[j];
+            a[j] = t;
+        }
+        memcpy(b, a, (size_t)n * sizeof *a);
+        cp_nb_sort(a, (size_t)n);
+        cp_nb_sort_nearly(b, (size_t)n);
+        assert_memory_equal(a, b, (size_t)n * sizeof *a);
+    }
+}
+
 static void test_neighbour_finder(void **state) {
     (void)state;
     enum { MAXN = 400 };
@@ -553,6 +595,7 @@ int main(void) {
         cmocka_unit_test(test_config_section),
         cmocka_unit_test(test_why_not),
         cmocka_unit_test(test_align),
+        cmocka_unit_test(test_sort_nearly),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
