@@ -110,6 +110,7 @@ static int init_vehicle(sim *s, int i, cp_diag *d) {
     veh *v = &s->v[i];
     v->length_m = 5.0; /* every vType of the corridor is 5 m long (vtypes.add.xml) */
     v->snap = -1;
+    v->svis = &s->svis_pool[(size_t)i * SIM_ROLES];
     v->ctrl = v->kind == CP_KIND_LEAD   ? CP_CTRL_LEAD
               : v->kind == CP_KIND_AUTO ? CP_CTRL_ACC
                                         : CP_CTRL_HUMAN;
@@ -137,7 +138,9 @@ static int build_empty(sim *s, cp_diag *d) {
     s->cap = s->cfg->traffic.max_vehicles;
     s->nv = 0;
     s->v = calloc((size_t)s->cap, sizeof *s->v);
-    if (s->v == NULL || cp_idmap_init(&s->ids, (size_t)s->cap) != CP_OK) {
+    s->svis_pool = calloc((size_t)s->cap * SIM_ROLES, sizeof *s->svis_pool);
+    if (s->v == NULL || s->svis_pool == NULL ||
+        cp_idmap_init(&s->ids, (size_t)s->cap) != CP_OK) {
         return cp_diag_set(d, CP_ENOMEM, NULL, 0, "out of memory");
     }
     cp_rng_seed(&s->entry_rng, s->cfg->traffic.seed, cp_rng_stream(CP_RNG_COMPOSITION, 1));
@@ -236,8 +239,9 @@ static int build_fleet(sim *s, cp_diag *d) {
     s->nv = n + lanes;
     s->cap = s->nv;
     s->v = calloc((size_t)s->nv, sizeof *s->v);
+    s->svis_pool = calloc((size_t)s->nv * SIM_ROLES, sizeof *s->svis_pool);
     cp_kind *kinds = malloc((size_t)(n > 0 ? n : 1) * sizeof *kinds);
-    if (s->v == NULL || kinds == NULL || cp_idmap_init(&s->ids, (size_t)s->nv + 4096) != CP_OK) {
+    if (s->v == NULL || s->svis_pool == NULL || kinds == NULL || cp_idmap_init(&s->ids, (size_t)s->nv + 4096) != CP_OK) {
         free(kinds);
         return cp_diag_set(d, CP_ENOMEM, NULL, 0, "out of memory");
     }
@@ -572,6 +576,7 @@ static void sim_free(sim *s) {
     }
     free(s->profiles);
     free(s->v);
+    free(s->svis_pool);
     free(s->conn);
     free(s->cands);
     free(s->nb);

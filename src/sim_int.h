@@ -60,25 +60,31 @@ typedef struct veh {
     int state;         /* enum veh_state */
     int snap;          /* index in this tick's snapshot, -1 when absent */
     cp_ctrl ctrl;      /* mode shown in FCD */
+    /* the fields every tick reads of every vehicle, together (above: id .. ctrl) */
+    int send;          /* 1 when v_cmd_mps is to be sent this tick */
+    int sent_now;
+    int in_conn;               /* listed in sim.conn this tick */
+    long nb_tick;              /* sim.nb_tick when it was last put in the table */
+    int lc_yield_req;          /* cooperative: 1 + index of the ego that asked this vehicle
+                               ** to open a gap this tick (read next tick), 0 none */
+    int lc_yield_now;          /* the request being served this tick, 0 none */
+    int exact;                 /* CHV, model = sumo: currently of type CHV_EXACT */
+    int ramp;                  /* a ramp vehicle of a site (keeps its ramp type) */
     cp_pt_state pt;
     cp_rng radar;      /* the ego radar's noise (ACC range and rate, SVIS measurements) */
     double v_cmd_mps;  /* speed commanded for the end of the current step */
-    int send;          /* 1 when v_cmd_mps is to be sent this tick */
     cp_command cmd;    /* what SUMO is to do for this vehicle, gathered over the tick */
     int commanded;
     int started;       /* automated: models initialised (at the first tick) */
     cp_v2v_channel v2v;        /* connected vehicles: this vehicle's broadcasts */
     cp_v2v_msg msg_now;        /* the message broadcast this tick (own GPS fix) */
-    int sent_now;
-    int in_conn;               /* listed in sim.conn this tick */
     cp_planner_state planner;  /* automated vehicles */
-    cp_svis_target svis[SIM_ROLES];
+    cp_svis_target *svis;      /* SIM_ROLES targets, in sim.svis_pool (automated only use
+                               ** them; kept out of the table, which every tick walks) */
     cp_verdict shown[SIM_ROLES]; /* verdicts shown in FCD, to write only changes */
     cp_metrics_vehicle metrics;
     cp_human_state human;      /* humans, [human] model = paper */
     cp_rng human_rng;          /* their estimation errors (CP_RNG_HUMAN) */
-    int exact;                 /* CHV, model = sumo: currently of type CHV_EXACT */
-    int ramp;                  /* a ramp vehicle of a site (keeps its ramp type) */
     cp_lc_state lc;            /* CAVu-LC */
     int last_lane;             /* lane index at the previous tick, -1 before the first */
     int last_edge;             /* and its edge key (an index change from one edge to the
@@ -87,7 +93,6 @@ typedef struct veh {
     int lc_requests;           /* lane changes requested */
     long lc_unsafe_ticks;      /* ticks with an eligible lane whose gap MOBIL found unsafe */
     sim_lc_event lc_ev[2];     /* open blocking events, left and right (sim_lc.c) */
-    long nb_tick;              /* sim.nb_tick when it was last put in the table */
     int lc_seen;               /* sim_lc_tick ran before for this vehicle */
     int lc_seen_lane;          /* lane index at its previous call */
     int lc_seen_edge;          /* and its edge key (the edge must be the same) */
@@ -97,9 +102,6 @@ typedef struct veh {
     int lc_align;              /* [lc] strategy align/cooperative: lining up this tick */
     double lc_align_mps2;      /* and the ceiling it puts on the ego's command [m/s^2] */
     double lc_align_last_s;    /* time of the last tick it lined up [s] */
-    int lc_yield_req;          /* cooperative: 1 + index of the ego that asked this vehicle
-                               ** to open a gap this tick (read next tick), 0 none */
-    int lc_yield_now;          /* the request being served this tick, 0 none */
     int lc_yielding;           /* it yielded at the previous tick */
 } veh;
 
@@ -117,6 +119,7 @@ typedef struct sim {
     char (*vtype_ids)[CP_ID_MAX]; /* the scenario's vTypes (cp_controller_check_vtypes) */
     size_t n_vtypes;
     cp_profile *profiles;
+    cp_svis_target *svis_pool; /* cap * SIM_ROLES: every vehicle's veh.svis */
     const cp_vehicle_state_h *snap; /* the client's world state, during a tick only */
     size_t nsnap;
     cp_vehicle_state_h *hbuf; /* cp_controller_step: its world state by handles */
