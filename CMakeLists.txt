@@ -5,7 +5,7 @@
 # libtraci, the only code that includes SUMO), the step loop (src/sim.c, a client of the API)
 # and the cavplatoon CLI.
 cmake_minimum_required(VERSION 3.18)
-project(cavplatoon VERSION 0.1.0 LANGUAGES C CXX)
+project(cavplatoon VERSION 0.2.0 LANGUAGES C CXX)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -130,6 +130,10 @@ file(GLOB CP_SIM_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/sim.c
 add_executable(cavplatoon-libsumo ${CP_SIM_SRC})
 target_link_libraries(cavplatoon-libsumo PRIVATE cp_core sv_shim_sumo)
 set_target_properties(cavplatoon-libsumo PROPERTIES LINKER_LANGUAGE CXX)
+# tools/bench's floor rows: libsumo's own cost through the shim (tools/floor/cp_floor.c)
+add_executable(cp_floor ${CMAKE_SOURCE_DIR}/tools/floor/cp_floor.c)
+target_link_libraries(cp_floor PRIVATE cp_core sv_shim_sumo)
+set_target_properties(cp_floor PROPERTIES LINKER_LANGUAGE CXX)
 add_executable(cavplatoon ${CMAKE_SOURCE_DIR}/src/launcher/launch.c)
 add_dependencies(cavplatoon cavplatoon-libsumo cavplatoon-traci)
 add_executable(cavplatoon-traci ${CP_SIM_SRC})

@@ -42,6 +42,7 @@ struct veh_rec {
     bool live = false;     /* departed, not arrived or removed */
     std::string lane;      /* lane id at the last snapshot, and its key */
     int lane_key = -1;
+    long seen = -1;        /* sv_sim.lists when a lane's vehicle list last named it */
     long snap_step = -1;   /* sv_sim.steps at its last snapshot, with the speed then */
     double snap_v = 0.0;
     double snap_a = 0.0;
@@ -62,6 +63,9 @@ struct sv_sim {
     std::vector<int> lane_edge;                      /* key -> edge key */
     std::unordered_map<std::string, int> edge_keys;  /* edge part of a lane id -> key */
     bool strings;     /* the last snapshot was taken with strings */
+    std::vector<std::string> net_lanes; /* every lane of the network (read once) */
+    bool net_lanes_read = false;
+    long lists = 0;   /* snapshots that read the lanes' vehicle lists */
     bool check;       /* CP_SHIM_CHECK=1: every snapshot also read the plain way, compared */
     long steps;       /* sv_step calls */
     double ts;        /* SUMO's step length TS [s] (Simulation::getDeltaT) */
@@ -452,10 +456,38 @@ int sv_snapshot(sv_sim *s, sv_vehicle *buf, size_t cap, size_t *n, double look_a
         const bool all_pos = !(flags & SV_SNAP_BOUND_POSITIONS);
         s->snap.clear();
         s->strings = strings;
+        /* Each vehicle's lane: from the lanes' vehicle lists (one call per lane) when the
+        ** network has no more lanes than vehicles in it, else one getLaneID per vehicle.
+        ** Lane::getLastStepVehicleIDs lists MSLane's own vehicles, those whose getLane()
+        ** it is: exactly the lane getLaneID names (CP_SHIM_CHECK compares the two). A
+        ** vehicle no list names is off the lanes (parked, teleporting) and asks getLaneID. */
+        if (!s->net_lanes_read) {
+            s->net_lanes = lib::Lane::getIDList();
+            s->net_lanes_read = true;
+        }
+        const bool by_lists = !s->net_lanes.empty() && s->net_lanes.size() <= s->live.size();
+        if (by_lists) {
+            s->lists++;
+            for (const std::string &lane : s->net_lanes) {
+                for (const std::string &id : lib::Lane::getLastStepVehicleIDs(lane)) {
+                    auto it = s->recs.find(id);
+                    if (it == s->recs.end() || !it->second.live) {
+                        continue;
+                    }
+                    veh_rec &r = it->second;
+                    r.seen = s->lists;
+                    if (lane != r.lane) {
+                        r.lane_key = lane_key_of(s, lane, r.id);
+                        r.lane = lane;
+                    }
+                }
+            }
+        }
         size_t k = 0;
         for (veh_rec *rp : s->live) {
             veh_rec &r = *rp;
-            std::string lane = lib::Vehicle::getLaneID(r.id);
+            const bool listed = by_lists && r.seen == s->lists;
+            std::string lane = listed ? r.lane : lib::Vehicle::getLaneID(r.id);
             sv_vehicle *v = k < cap ? &buf[k] : nullptr;
             if (lane.empty()) {
                 /* off the lanes: getIDList lists it only when parked (a teleporting
