@@ -713,9 +713,13 @@ static int edge_key(sim *s, const char *lane, int *key) {
     return CP_OK;
 }
 
-/* The checks every step makes before its world state is read. */
+/* The checks every step makes before its world state is read (c NULL included). */
 static int step_begin(cp_controller *c, double t_s, const void *world, size_t n,
                       const cp_command *cmds, size_t cap, size_t *n_cmds) {
+    if (c == NULL) {
+        return null_handle();
+    }
+    cp_diag_clear(&c->diag);
     if ((world == NULL && n > 0) || (cmds == NULL && cap > 0) || n_cmds == NULL) {
         return bad(c, CP_EINVAL, "%s", "NULL argument");
     }
@@ -840,10 +844,6 @@ static int step_world(cp_controller *c, double t_s, size_t m, cp_command *cmds, 
 
 int cp_controller_step(cp_controller *c, double t_s, const cp_vehicle_state *world, size_t n,
                        cp_command *cmds, size_t cap, size_t *n_cmds) {
-    if (c == NULL) {
-        return null_handle();
-    }
-    cp_diag_clear(&c->diag);
     int rc = step_begin(c, t_s, world, n, cmds, cap, n_cmds);
     if (rc != CP_OK) {
         return rc;
@@ -881,10 +881,6 @@ int cp_controller_step(cp_controller *c, double t_s, const cp_vehicle_state *wor
 
 int cp_controller_step_h(cp_controller *c, double t_s, const cp_vehicle_state_h *world,
                          size_t n, cp_command *cmds, size_t cap, size_t *n_cmds) {
-    if (c == NULL) {
-        return null_handle();
-    }
-    cp_diag_clear(&c->diag);
     int rc = step_begin(c, t_s, world, n, cmds, cap, n_cmds);
     if (rc != CP_OK) {
         return rc;
