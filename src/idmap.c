@@ -62,7 +62,7 @@ int cp_idmap_put(cp_idmap *m, const char *id, int value) {
 
 int cp_idmap_grow(cp_idmap *m) {
     cp_idmap bigger;
-    if (cp_idmap_init(&bigger, m->cap) != CP_OK) { /* room for cap entries: twice as many */
+    if (cp_idmap_init(&bigger, m->cap - 1) != CP_OK) { /* a table of 2 cap slots */
         return CP_ENOMEM;
     }
     for (size_t i = 0; i < m->cap; i++) {

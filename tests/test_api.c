@@ -614,6 +614,39 @@ static void handles_bad_input(void **state) {
     free(w);
 }
 
+/* The id path interns every lane id's edge it is given: hundreds of edges (its map grows),
+** ids without "_<index>", "_0" and "" (off a lane) all step. */
+static void many_edges(void **state) {
+    (void)state;
+    cp_controller *c = make();
+    world *w = calloc(1, sizeof *w);
+    world_init(c, w);
+    world_depart(c, w, 0.1);
+    for (int k = 0; k < 120; k++) {
+        cp_vehicle_state now[MAXV];
+        cp_command cmds[MAXV];
+        size_t n = world_present(w, now), nc = 0;
+        for (size_t i = 0; i < n; i++) {
+            int kind = (int)((i + (size_t)k) % 8);
+            if (kind == 0) {
+                snprintf(now[i].lane, sizeof now[i].lane, "%s", "");
+            } else if (kind == 1) {
+                snprintf(now[i].lane, sizeof now[i].lane, "%s", "_0");
+            } else if (kind == 2) {
+                snprintf(now[i].lane, sizeof now[i].lane, "plain%d", k);
+            } else {
+                snprintf(now[i].lane, sizeof now[i].lane, "edge%d_%zu_%d", k, i, now[i].lane_index);
+            }
+        }
+        assert_int_equal(cp_controller_step(c, w->t_s, now, n, cmds, MAXV, &nc), CP_OK);
+        world_apply(w, cmds, nc);
+        world_move(w, 0.1);
+        w->t_s += 0.1;
+    }
+    cp_controller_destroy(c);
+    free(w);
+}
+
 int main(void) {
     const char *src = getenv("CP_SOURCE_DIR");
     snprintf(config_path, sizeof config_path, "%s/configs/default.ini", src ? src : ".");
@@ -621,7 +654,7 @@ int main(void) {
         cmocka_unit_test(null_handles),     cmocka_unit_test(bad_configuration),
         cmocka_unit_test(config_and_fleet), cmocka_unit_test(bad_input),
         cmocka_unit_test(two_instances),    cmocka_unit_test(handles_as_ids),
-        cmocka_unit_test(handles_bad_input),
+        cmocka_unit_test(handles_bad_input), cmocka_unit_test(many_edges),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

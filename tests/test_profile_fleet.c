@@ -160,6 +160,30 @@ static void test_idmap(void **state) {
     assert_int_equal(cp_idmap_put(&m, "veh.5", 1), CP_OK);
     assert_int_equal(cp_idmap_get(&m, "veh.5"), 1);
     cp_idmap_free(&m);
+    /* a full map refuses, grows and keeps every entry */
+    assert_int_equal(cp_idmap_init(&m, 4), CP_OK);
+    int n = 0;
+    for (;; n++) {
+        snprintf(id, sizeof id, "edge%d", n);
+        if (cp_idmap_put(&m, id, n) == CP_ERANGE) {
+            break;
+        }
+    }
+    assert_true(n >= 4 && n < 64);
+    for (int round = 0; round < 6; round++) {
+        size_t cap = m.cap;
+        assert_int_equal(cp_idmap_grow(&m), CP_OK);
+        assert_int_equal(m.cap, 2 * cap);
+        for (; cp_idmap_put(&m, (snprintf(id, sizeof id, "edge%d", n), id), n) == CP_OK; n++) {
+        }
+    }
+    assert_true(n > 500);
+    for (int i = 0; i < n; i++) {
+        snprintf(id, sizeof id, "edge%d", i);
+        assert_int_equal(cp_idmap_get(&m, id), i);
+    }
+    assert_int_equal((int)m.count, n);
+    cp_idmap_free(&m);
 }
 
 int main(void) {
