@@ -241,7 +241,8 @@ static int build_fleet(sim *s, cp_diag *d) {
     s->v = calloc((size_t)s->nv, sizeof *s->v);
     s->svis_pool = calloc((size_t)s->nv * SIM_ROLES, sizeof *s->svis_pool);
     cp_kind *kinds = malloc((size_t)(n > 0 ? n : 1) * sizeof *kinds);
-    if (s->v == NULL || s->svis_pool == NULL || kinds == NULL || cp_idmap_init(&s->ids, (size_t)s->nv + 4096) != CP_OK) {
+    if (s->v == NULL || s->svis_pool == NULL || kinds == NULL ||
+        cp_idmap_init(&s->ids, (size_t)s->nv + 4096) != CP_OK) {
         free(kinds);
         return cp_diag_set(d, CP_ENOMEM, NULL, 0, "out of memory");
     }
@@ -581,7 +582,7 @@ static void sim_free(sim *s) {
     free(s->cands);
     free(s->nb);
     free(s->nb_of);
-    free(s->nb_prev);
+    cp_nb_order_free(&s->nb_order);
     json_decref(s->collisions);
     json_decref(s->teleports);
     json_decref(s->removals);
@@ -601,11 +602,11 @@ static int setup(sim *s, cp_diag *d) {
     s->cands = calloc((size_t)s->cands_cap, sizeof *s->cands);
     s->nb = calloc((size_t)s->cap, sizeof *s->nb);
     s->nb_of = calloc((size_t)s->cap, sizeof *s->nb_of);
-    s->nb_prev = calloc((size_t)s->cap + 1, sizeof *s->nb_prev);
     s->hbuf_cap = (size_t)s->cap + 1;
     s->hbuf = calloc(s->hbuf_cap, sizeof *s->hbuf);
     if (s->conn == NULL || s->cands == NULL || s->nb == NULL || s->nb_of == NULL ||
-        s->nb_prev == NULL || s->hbuf == NULL || cp_idmap_init(&s->edges, 64) != CP_OK) {
+        s->hbuf == NULL || cp_nb_order_init(&s->nb_order, s->cap) != CP_OK ||
+        cp_idmap_init(&s->edges, 64) != CP_OK) {
         return cp_diag_set(d, CP_ENOMEM, NULL, 0, "out of memory");
     }
     int rc = cp_svis_params_derive(&s->svis, &c->svis, c->v2v.gps_sd_m,
@@ -663,7 +664,8 @@ static int null_handle(void) {
 
 /* Finite and not NaN: every number of a vehicle's state (the position when given). */
 static int state_ok(const cp_vehicle_state_h *w) {
-    return isfinite(w->lane_pos_m) && (!w->has_pos || (isfinite(w->x_m) && isfinite(w->y_m))) &&
+    return isfinite(w->lane_pos_m) &&
+           (!w->has_pos || (isfinite(w->x_m) && isfinite(w->y_m))) &&
            isfinite(w->v_mps) && isfinite(w->a_mps2) && isfinite(w->length_m) &&
            (!w->has_leader || isfinite(w->gap_m));
 }
@@ -759,9 +761,7 @@ int sim_need_pos(sim *s, int i) {
 /* The position failure of this tick as the step's error. */
 static int pos_fail(cp_controller *c) {
     sim *s = &c->s;
-    char what[CP_ID_MAX + 64];
-    snprintf(what, sizeof what, "vehicle '%s': ", s->v[s->pos_failed].id);
-    cp_diag_set(&c->diag, s->pos_rc, NULL, 0, "%s%s", what,
+    cp_diag_set(&c->diag, s->pos_rc, NULL, 0, "vehicle '%s': %s", s->v[s->pos_failed].id,
                 s->pos_fn == NULL ? "has_pos = 0 and no position function was set"
                                   : "the position function failed (or gave NaN)");
     s->snap = NULL;
@@ -898,10 +898,7 @@ int cp_controller_step_h(cp_controller *c, double t_s, const cp_vehicle_state_h 
         }
         cp_vehicle_state_h *h = &s->hbuf[m++];
         *h = *w;
-        if (!h->has_leader || h->leader_handle >= s->nv) {
-            h->leader_handle = -1;
-        }
-        if (h->leader_handle < 0) {
+        if (!h->has_leader || h->leader_handle < 0 || h->leader_handle >= s->nv) {
             h->leader_handle = -1;
         }
     }

@@ -352,6 +352,52 @@ void cp_nb_sort_nearly(cp_nb_entry *e, size_t n) {
     }
 }
 
+int cp_nb_order_init(cp_nb_order *o, int cap) {
+    memset(o, 0, sizeof *o);
+    o->prev = calloc((size_t)cap + 1, sizeof *o->prev);
+    o->built = calloc((size_t)cap + 1, sizeof *o->built);
+    if (o->prev == NULL || o->built == NULL) {
+        cp_nb_order_free(o);
+        return CP_ENOMEM;
+    }
+    o->cap = cap;
+    return CP_OK;
+}
+
+void cp_nb_order_free(cp_nb_order *o) {
+    free(o->prev);
+    free(o->built);
+    memset(o, 0, sizeof *o);
+}
+
+/* Puts id in table e (length *n) unless it is in already or fill() leaves it out. */
+static void nb_take(cp_nb_order *o, cp_nb_entry *e, size_t *n, int id, cp_nb_fill_fn fill,
+                    void *ctx) {
+    if (o->built[id] != o->builds && fill(ctx, id, &e[*n])) {
+        o->built[id] = o->builds;
+        e[*n].id = id;
+        (*n)++;
+    }
+}
+
+size_t cp_nb_build(cp_nb_order *o, cp_nb_entry *e, int n_ids, cp_nb_fill_fn fill, void *ctx) {
+    size_t n = 0;
+    o->builds++;
+    n_ids = n_ids < o->cap ? n_ids : o->cap;
+    for (size_t k = 0; k < o->nprev; k++) {
+        nb_take(o, e, &n, o->prev[k], fill, ctx);
+    }
+    for (int id = 0; id < n_ids; id++) {
+        nb_take(o, e, &n, id, fill, ctx);
+    }
+    cp_nb_sort_nearly(e, n);
+    for (size_t k = 0; k < n; k++) {
+        o->prev[k] = e[k].id;
+    }
+    o->nprev = n;
+    return n;
+}
+
 /* First index whose (lane, pos) is after (lane, pos_m): lane greater, or the same lane and
 ** pos strictly greater. */
 static size_t upper_bound(const cp_nb_entry *e, size_t n, int lane, double pos_m) {

@@ -226,6 +226,31 @@ void cp_nb_sort(cp_nb_entry *e, size_t n);
 ** practice; past 4n + 64 moves it hands over to cp_nb_sort. */
 void cp_nb_sort_nearly(cp_nb_entry *e, size_t n);
 
+/* Last tick's order of a neighbour table, so that the next one is built nearly sorted
+** (caller-owned; ids 0 .. cap - 1). */
+typedef struct cp_nb_order {
+    int *prev;      /* the ids of the last table, in its order */
+    size_t nprev;
+    long *built;    /* per id: the build that last took it */
+    long builds;
+    int cap;
+} cp_nb_order;
+
+/* Room for ids 0 .. cap - 1. Returns CP_OK or CP_ENOMEM. */
+int cp_nb_order_init(cp_nb_order *o, int cap);
+
+/* Frees it; accepts a zeroed one. */
+void cp_nb_order_free(cp_nb_order *o);
+
+/* Fills *out for an id present this tick, or returns 0 when it is absent. */
+typedef int (*cp_nb_fill_fn)(void *ctx, int id, cp_nb_entry *out);
+
+/* This tick's table e of the ids 0 .. n_ids - 1 (at most o->cap) that fill() takes: last
+** tick's ids first, in last tick's order, then the newcomers, sorted with
+** cp_nb_sort_nearly (the table cp_nb_sort makes of them); remembered for the next tick.
+** Returns the table's length. */
+size_t cp_nb_build(cp_nb_order *o, cp_nb_entry *e, int n_ids, cp_nb_fill_fn fill, void *ctx);
+
 /* Finds, in lane `lane` of the sorted table e[0..n-1], the nearest vehicle ahead of pos_m
 ** and the nearest at or behind it, skipping index self (the ego itself, or -1). Two binary
 ** searches: O(log n). */

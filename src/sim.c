@@ -44,10 +44,7 @@ typedef struct loop {
     int *snap_of;             /* per handle: index in this tick's snapshot, -1 */
     cp_nb_entry *nb;          /* this tick's declared vehicles sorted by (lane, position) */
     size_t nnb;
-    int *nb_prev;             /* the handles of last tick's nb, in its order */
-    size_t nnb_prev;
-    long *nb_tick;            /* per handle: the tick it was last put in nb */
-    long tick;
+    cp_nb_order nb_order;     /* last tick's order of nb (cp_nb_build) */
     cp_gui_view gui;          /* --gui: the sumo-gui view (sim_gui.h) */
 } loop;
 
@@ -334,38 +331,24 @@ static int check_vtypes(loop *s, cp_diag *d) {
     return rc == CP_OK ? CP_OK : ctl_fail(s, rc, d);
 }
 
-/* Puts handle h in this tick's table, when present and not in it yet. */
-static void table_add(loop *s, int h) {
-    if (!s->driving[h] || s->snap_of[h] < 0 || s->nb_tick[h] == s->tick) {
-        return;
+/* cp_nb_fill_fn: handle h's entry, when it drives and is in this tick's snapshot. */
+static int table_entry(void *ctx, int h, cp_nb_entry *e) {
+    const loop *s = ctx;
+    if (!s->driving[h] || s->snap_of[h] < 0) {
+        return 0;
     }
-    s->nb_tick[h] = s->tick;
     const sv_vehicle *sn = &s->snap[s->snap_of[h]];
-    cp_nb_entry *e = &s->nb[s->nnb++];
     memset(e, 0, sizeof *e);
     e->lane = sn->lane_index;
     e->pos_m = sn->lane_pos_m;
     e->length_m = sn->length_m;
-    e->id = h;
+    return 1;
 }
 
 /* This tick's declared vehicles present, sorted by (lane index, position), the handle as
-** tie-break (the controller's own table has the same order); built in last tick's order,
-** which is nearly sorted. */
+** tie-break (the controller's own table has the same order). */
 static void table(loop *s) {
-    s->nnb = 0;
-    s->tick++;
-    for (size_t k = 0; k < s->nnb_prev; k++) {
-        table_add(s, s->nb_prev[k]);
-    }
-    for (int h = 0; h < s->hcap; h++) {
-        table_add(s, h);
-    }
-    cp_nb_sort_nearly(s->nb, s->nnb);
-    for (size_t k = 0; k < s->nnb; k++) {
-        s->nb_prev[k] = s->nb[k].id;
-    }
-    s->nnb_prev = s->nnb;
+    s->nnb = cp_nb_build(&s->nb_order, s->nb, s->hcap, table_entry, s);
 }
 
 /* Every vehicle's leader from this tick's neighbour table (sorted by lane index and
@@ -569,11 +552,10 @@ static int loop_setup(loop *s, cp_diag *d) {
     s->driving = calloc((size_t)s->hcap + 1, 1);
     s->snap_of = calloc((size_t)s->hcap + 1, sizeof *s->snap_of);
     s->nb = calloc((size_t)s->hcap + 1, sizeof *s->nb);
-    s->nb_prev = calloc((size_t)s->hcap + 1, sizeof *s->nb_prev);
-    s->nb_tick = calloc((size_t)s->hcap + 1, sizeof *s->nb_tick);
     if (s->snap == NULL || s->world == NULL || s->cmds == NULL || s->idbuf == NULL ||
         s->coll == NULL || s->coll_info == NULL || s->driving == NULL || s->snap_of == NULL ||
-        s->nb == NULL || s->nb_prev == NULL || s->nb_tick == NULL || cp_idmap_init(&s->ids, (size_t)s->hcap + 4096) != CP_OK) {
+        s->nb == NULL || cp_nb_order_init(&s->nb_order, s->hcap) != CP_OK ||
+        cp_idmap_init(&s->ids, (size_t)s->hcap + 4096) != CP_OK) {
         return cp_diag_set(d, CP_ENOMEM, NULL, 0, "out of memory");
     }
     return CP_OK;
@@ -592,8 +574,7 @@ static void loop_free(loop *s) {
     free(s->driving);
     free(s->snap_of);
     free(s->nb);
-    free(s->nb_prev);
-    free(s->nb_tick);
+    cp_nb_order_free(&s->nb_order);
     cp_idmap_free(&s->ids);
 }
 

@@ -64,7 +64,6 @@ typedef struct veh {
     int send;          /* 1 when v_cmd_mps is to be sent this tick */
     int sent_now;
     int in_conn;               /* listed in sim.conn this tick */
-    long nb_tick;              /* sim.nb_tick when it was last put in the table */
     int lc_yield_req;          /* cooperative: 1 + index of the ego that asked this vehicle
                                ** to open a gap this tick (read next tick), 0 none */
     int lc_yield_now;          /* the request being served this tick, 0 none */
@@ -147,9 +146,7 @@ typedef struct sim {
     cp_nb_entry *nb;    /* this tick's vehicles sorted by (lane, position) */
     size_t nnb;
     int *nb_of;         /* vehicle index -> position in nb, -1 when absent */
-    int *nb_prev;       /* the vehicle indices of last tick's nb, in its order */
-    size_t nnb_prev;
-    long nb_tick;       /* sim_lc_table calls */
+    cp_nb_order nb_order; /* last tick's order of nb (cp_nb_build) */
     cp_mobil_idm mobil_idm;
     double platoon_time[SIM_MAX_PLATOON + 1]; /* CACC CAV-time by platoon size [s] */
     FILE *lc_events;    /* lc_blocked.csv (sim_lc.c) */

@@ -190,27 +190,24 @@ static void tally_platoon(sim *s, int members, double dt_s) {
     s->platoon_time[size] += members * dt_s;
 }
 
-/* Puts vehicle i in this tick's table, when present and not in it yet. */
-static void table_add(sim *s, int i) {
-    veh *v = &s->v[i];
-    if (v->state != VEH_DRIVING || v->snap < 0 || v->nb_tick == s->nb_tick) {
-        return;
+/* cp_nb_fill_fn: vehicle i's entry, when it drives and is in this tick's world state. */
+static int table_entry(void *ctx, int i, cp_nb_entry *e) {
+    const sim *s = ctx;
+    const veh *v = &s->v[i];
+    if (v->state != VEH_DRIVING || v->snap < 0) {
+        return 0;
     }
-    v->nb_tick = s->nb_tick;
     const cp_vehicle_state_h *sn = &s->snap[v->snap];
-    cp_nb_entry *e = &s->nb[s->nnb++];
     e->lane = sn->lane_index;
     e->pos_m = sn->lane_pos_m;
     e->v_mps = sn->v_mps;
     e->length_m = sn->length_m;
     e->connected = v->connected;
     e->automated = v->kind == CP_KIND_AUTO;
-    e->id = i;
+    return 1;
 }
 
 void sim_lc_table(sim *s) {
-    s->nnb = 0;
-    s->nb_tick++;
     for (int i = 0; i < s->nv; i++) {
         veh *v = &s->v[i];
         s->nb_of[i] = -1;
@@ -218,18 +215,7 @@ void sim_lc_table(sim *s) {
         v->lc_yield_now = v->lc_yield_req;
         v->lc_yield_req = 0;
     }
-    /* last tick's order first, then the newcomers: nearly sorted already */
-    for (size_t k = 0; k < s->nnb_prev; k++) {
-        table_add(s, s->nb_prev[k]);
-    }
-    for (int i = 0; i < s->nv; i++) {
-        table_add(s, i);
-    }
-    cp_nb_sort_nearly(s->nb, s->nnb);
-    for (size_t k = 0; k < s->nnb; k++) {
-        s->nb_prev[k] = s->nb[k].id;
-    }
-    s->nnb_prev = s->nnb;
+    s->nnb = cp_nb_build(&s->nb_order, s->nb, s->nv, table_entry, s);
     for (size_t k = 0; k < s->nnb; k++) {
         s->nb_of[s->nb[k].id] = (int)k;
     }

@@ -310,6 +310,57 @@ static void test_sort_nearly(void **state) {
     }
 }
 
+/* cp_nb_build: the table of the ids fill() takes, as cp_nb_sort makes it, tick after tick
+** while vehicles move, leave and come (in last tick's order, then the newcomers). */
+typedef struct build_world {
+    int present[300];
+    double pos[300];
+    int lane[300];
+} build_world;
+
+static int build_fill(void *ctx, int id, cp_nb_entry *e) {
+    const build_world *w = ctx;
+    if (!w->present[id]) {
+        return 0;
+    }
+    memset(e, 0, sizeof *e);
+    e->lane = w->lane[id];
+    e->pos_m = w->pos[id];
+    e->length_m = 5;
+    return 1;
+}
+
+static void test_nb_build(void **state) {
+    (void)state;
+    static build_world w;
+    static cp_nb_entry got[300], want[300];
+    cp_nb_order o;
+    assert_int_equal(cp_nb_order_init(&o, 300), CP_OK);
+    cp_rng rng;
+    cp_rng_seed(&rng, 29, cp_rng_stream(CP_RNG_TEST, 3));
+    for (int tick = 0; tick < 200; tick++) {
+        int n_ids = tick < 100 ? 150 + tick : 300; /* ids appear over time */
+        for (int i = 0; i < n_ids; i++) {
+            if (cp_rng_u01(&rng) < 0.03) {
+                w.present[i] = !w.present[i];
+                w.lane[i] = (int)(cp_rng_u01(&rng) * 3);
+            }
+            w.pos[i] += cp_rng_uniform(&rng, 0, 2.0);
+        }
+        size_t n = cp_nb_build(&o, got, n_ids, build_fill, &w), m = 0;
+        for (int i = 0; i < n_ids; i++) {
+            if (build_fill(&w, i, &want[m])) {
+                want[m++].id = i;
+            }
+        }
+        cp_nb_sort(want, m);
+        assert_int_equal(n, m);
+        assert_memory_equal(got, want, n * sizeof *got);
+    }
+    cp_nb_order_free(&o);
+    cp_nb_order_free(&o); /* a zeroed one is fine */
+}
+
 static void test_neighbour_finder(void **state) {
     (void)state;
     enum { MAXN = 400 };
@@ -596,6 +647,7 @@ int main(void) {
         cmocka_unit_test(test_why_not),
         cmocka_unit_test(test_align),
         cmocka_unit_test(test_sort_nearly),
+        cmocka_unit_test(test_nb_build),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
